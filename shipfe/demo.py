@@ -5,7 +5,8 @@ calls and writes its outputs under ``--out``.  Each step is printed with the
 equivalent command line.  The steps: modes of the box girder and of the example tanker
 (dry and wet, full load and ballast); the tanker's propeller-induced response at the
 service speed and over the RPM sweep; ISO 6954:1984 and 2000 verdicts on its deckhouse
-decks; the springing example; the study report.
+decks; springing of the example ship (its hull girder beam extracted from the 3D model)
+in a short steep sea; the study report.
 """
 from __future__ import annotations
 
@@ -69,7 +70,8 @@ def steps(out: Path) -> list[Step]:
                              "--json", f"{stem}.json", "--md", f"{stem}.md",
                              "--charts", str(out / f"charts_{condition}"), "--quiet"],
                             summary=Path(f"{stem}.md")))
-    springing_case = meshes / "springing" / "laker_short_sea.toml"
+    # the example ship's hull girder, extracted from its 3D model, in a short steep sea
+    springing_case = meshes / "springing" / "tanker_short_sea.toml"
     if springing_case.exists():
         run.append(Step(["springing", str(springing_case), "--json", str(out / "springing.json"),
                          "--plots", str(out / "springing")]))

@@ -19,7 +19,8 @@ __all__ = ["add_parser", "run", "main"]
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("case", nargs="?", help="CASE.toml describing beam, speeds, headings and sea states")
+    p.add_argument("case", nargs="?", help="CASE.toml describing the beam (a station table or a 3D ship case), "
+                   "speeds, headings and sea states")
     p.add_argument("--stations", metavar="STATIONS.csv", help="quick form: modes of a station-table beam")
     p.add_argument("--dry", action="store_true", help="quick form: dry (in vacuo) modes only")
     p.add_argument("-n", type=int, default=4, metavar="N", help="number of elastic modes (default 4)")

@@ -1,5 +1,9 @@
 """A springing run described by a CASE.toml file (see docs/springing.md), and the quick
-modes-only run on a station table.  Returns plain dicts ready for JSON; never prints."""
+modes-only run on a station table.  Returns plain dicts ready for JSON; never prints.
+
+The beam comes from a station table (``[beam] stations = "table.csv"``) or from a 3D ship
+model (``[beam] ship_case = "../tanker/full_load.toml"`` with ``stations`` = a number of
+stations or a list of x in metres; :func:`shipfe.springing.from_model.stations_from_case`)."""
 from __future__ import annotations
 
 import tomllib
@@ -16,10 +20,11 @@ from .seaway import QuantityRAO, encounter_response_spectrum, long_term, sea_sta
 from .spectra import make_spectrum
 from .stations import GirderModel, StationTable, build_girder, read_station_csv
 
-__all__ = ["station_modes", "run_case", "load_case", "j_factors_for"]
+__all__ = ["station_modes", "run_case", "load_case", "case_beam", "j_factors_for"]
 
 _KNOWN = {
-    "beam": {"stations", "elements_per_interval", "rho", "balance_tolerance", "lcg_tolerance"},
+    "beam": {"stations", "ship_case", "exclude_sets", "shear", "elements_per_interval", "rho", "balance_tolerance",
+             "lcg_tolerance"},
     "modes": {"n_elastic"},
     "hydro": {"method", "j_factors"},
     "response": {"solution", "rigid", "damping_ratio", "speeds_m_s", "headings_deg", "omega_min",
@@ -94,9 +99,56 @@ def load_case(path) -> dict:
         bad = set(val) - _KNOWN[sec]
         if bad:
             raise InputFormatError(f"[{sec}]: unknown key(s) {', '.join(sorted(bad))}", path=str(path), keyword=sec)
-    if "beam" not in case or "stations" not in case["beam"]:
-        raise InputFormatError("[beam] stations = \"STATIONS.csv\" is required", path=str(path), keyword="beam")
+    bc = case.get("beam", {})
+    if "ship_case" in bc:
+        st = bc.get("stations", 40)
+        ok = (isinstance(st, int) and not isinstance(st, bool) and st >= 3) or \
+             (isinstance(st, list) and len(st) >= 3 and all(isinstance(v, (int, float)) for v in st))
+        if not ok:
+            raise InputFormatError(f"[beam] with ship_case: stations must be a number of stations (>= 3) or a list "
+                                   f"of x in metres; got {st!r}", path=str(path), keyword="beam.stations")
+        if not isinstance(bc["ship_case"], str):
+            raise InputFormatError("[beam] ship_case must be the path of a ship case TOML", path=str(path),
+                                   keyword="beam.ship_case")
+    elif not isinstance(bc.get("stations"), str):
+        raise InputFormatError("[beam] stations = \"STATIONS.csv\" (a station table) or ship_case = \"SHIP.toml\" "
+                               "(a 3D ship model) is required", path=str(path), keyword="beam")
     return case
+
+
+def case_beam(path, case: dict):
+    """The station table, the beam's added mass per station (None: Lewis from B, T, sigma),
+    the water density and a JSON summary of the beam's source for a loaded CASE dict."""
+    bc = case["beam"]
+    if "ship_case" not in bc:
+        rho = float(bc.get("rho", RHO_SEAWATER))
+        spath = (path.parent / bc["stations"]).resolve()
+        return read_station_csv(spath), None, rho, {"stations": str(spath)}
+    from .from_model import stations_from_case
+
+    ship = (path.parent / bc["ship_case"]).resolve()
+    if not ship.is_file():
+        raise InputFormatError(f"[beam] ship_case: no such file {ship}", path=str(path), keyword="beam.ship_case")
+    from ..ship.case import load_case as load_ship_case
+
+    ship_rho = float(load_ship_case(ship).get("hydro", {}).get("rho", RHO_SEAWATER))
+    if "rho" in bc and abs(float(bc["rho"]) / ship_rho - 1.0) > 1e-3:
+        raise ModelError(f"{path}: [beam] rho = {bc['rho']} but the ship case {ship} floats the ship in "
+                         f"rho = {ship_rho:g} kg/m^3; set rho in the ship case's [hydro] (or drop it here)")
+    ext = stations_from_case(ship, bc.get("stations", 40), exclude_sets=bc.get("exclude_sets"),
+                             shear=bc.get("shear", "flow"))
+    rho = ext.rho
+    t, sec = ext.table, ext.sections
+    i = int(np.argmax(sec.I))
+    info = {"ship_case": str(ship), "n_stations": int(t.x.size), "shear": bc.get("shear", "flow"),
+            "model_mass_kg": ext.model_mass, "beam_mass_kg": t.total_mass(),
+            "displacement_kg": t.displacement_mass(rho),
+            "added_mass_kg": None if ext.added_mass is None else float(np.trapezoid(ext.added_mass, t.x)),
+            "max_section": {"x_m": float(t.x[i]), "A_m2": float(sec.A[i]), "z_na_m": float(sec.z_na[i]),
+                            "I_m4": float(sec.I[i]), "A_shear_m2": float(sec.A_shear[i]),
+                            "Z_deck_m3": float(sec.Z_deck[i]), "Z_keel_m3": float(sec.Z_keel[i])},
+            "sections": sec.to_dict(), "notes": ext.notes}
+    return t, ext.added_mass, rho, info
 
 
 def _amp_phase(z, scale=1.0):
@@ -108,11 +160,11 @@ def run_case(path, *, plots_dir=None) -> dict:
     path = Path(path)
     case = load_case(path)
     bc = case["beam"]
-    rho = float(bc.get("rho", RHO_SEAWATER))
-    table = read_station_csv((path.parent / bc["stations"]).resolve())
+    table, m_added, rho, beam_info = case_beam(path, case)
     table.check_balance(rho=rho, tolerance=float(bc.get("balance_tolerance", 0.03)),
                         lcg_tolerance=float(bc.get("lcg_tolerance", 0.01)))
-    girder: GirderModel = build_girder(table, elements_per_interval=int(bc.get("elements_per_interval", 2)), rho=rho)
+    girder: GirderModel = build_girder(table, elements_per_interval=int(bc.get("elements_per_interval", 2)), rho=rho,
+                                       added_mass=m_added)
     n_el = int(case.get("modes", {}).get("n_elastic", 6))
     hy = case.get("hydro", {})
     J = j_factors_for(hy.get("j_factors", "none"), table, n_el)
@@ -133,6 +185,7 @@ def run_case(path, *, plots_dir=None) -> dict:
     wet = model.wet
     out = {
         "case": str(path),
+        "beam": beam_info,
         "wet_frequencies_rad_s": wet.omega[wet.elastic].tolist(),
         "dry_frequencies_rad_s": model.dry.omega[model.dry.elastic].tolist(),
         "rigid_wet_frequencies_rad_s": {lab: float(o) for lab, o, e in zip(wet.labels, wet.omega, wet.elastic) if not e},
