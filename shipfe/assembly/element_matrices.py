@@ -21,13 +21,12 @@ def _shell(model: Model, block: ElementBlock, xyz: np.ndarray, lumped: bool, wan
     n = len(block)
     t = np.full(n, sec.thickness)
     E, nu, rho, nsm = (np.full(n, v) for v in (mat.E, mat.nu, mat.rho, sec.nsm))
-    if block.kind == "shell4":
-        K = shell.quad4_stiffness(xyz, t, E, nu) if want_k else None
-        M = shell.quad4_mass(xyz, t, rho, nsm, lumped=lumped)
-    else:
-        K = shell.tri3_stiffness(xyz, t, E, nu) if want_k else None
-        M = shell.tri3_mass(xyz, t, rho, nsm, lumped=lumped)
-    return K, M
+    nodes = 4 if block.kind == "shell4" else 3
+    if xyz.ndim != 3 or xyz.shape[1] != nodes:
+        raise ModelError(f"{block.kind} block {block.section!r}: expected {nodes} nodes per element, "
+                         f"got coordinates of shape {xyz.shape}")
+    # K and M share the element frames and geometry checks
+    return shell.shell_matrices(xyz, t, E, nu, rho, nsm, lumped=lumped, want_k=want_k)
 
 
 def _orientation(model: Model, block: ElementBlock) -> np.ndarray:

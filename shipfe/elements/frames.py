@@ -56,7 +56,7 @@ def shell_frame(xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np
     e2 = np.cross(e3, e1)
     R = np.stack([e1, e2, e3], axis=1)
     x0 = xyz.mean(axis=1)
-    loc = np.einsum("nij,nkj->nki", R, xyz - x0[:, None, :])
+    loc = np.matmul(xyz - x0[:, None, :], R.transpose(0, 2, 1))     # rows: R (x - x0)
     z = loc[..., 2] if k == 4 else np.zeros(xyz.shape[:2])
     return R, loc[..., :2], z, scale
 

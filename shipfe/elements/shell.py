@@ -38,17 +38,25 @@ the drilling rotation theta_z (it keeps M positive definite and makes the rotary
 inertia isotropic, so the lumped matrix stays diagonal in global axes).  The lumped matrix
 is the row-sum diagonal of these blocks (same totals).
 
+Evaluation: the stiffness sum_q dA_q B_q^T C B_q is formed as G^T G, with G the strain rows
+of all quadrature points weighted by sqrt(dA_q) and the Cholesky factor of C (plane stress
+L L^T; identity for transverse shear and drilling) and carried to global DOFs row by row
+(G = B T, T the rigid-link + rotation map of ``frames.shell_transformation``): one symmetric
+rank update per element, no 24 x 24 products T^T K T.  The global consistent mass is written
+in closed form from the same map (see ``_mass_kernel``).  Blocks are processed in batches of
+``CHUNK`` elements whose temporaries are reused between batches.
+
 Degenerate elements raise :class:`shipfe.errors.MeshError` with the attribute
 ``element_index`` (int array of positions in the block).
 """
 from __future__ import annotations
 
-from functools import partial
+import threading
 
 import numpy as np
 
 from ..errors import MeshError, ModelError
-from .frames import shell_frame, shell_transformation
+from .frames import shell_frame
 from .quadrature import gauss_square, gauss_triangle3
 
 #: Hughes-Brezzi drilling penalty gamma = DRILLING_FACTOR * G * t.  Ibrahimbegovic et al. (1990)
@@ -183,123 +191,171 @@ def quad4_warp(xyz: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------------------
 # geometry at quadrature points
 # ----------------------------------------------------------------------------------------
-def _jacobian(xy: np.ndarray, dN: np.ndarray):
-    """J (n, q, 2, 2) = [[x_xi, y_xi], [x_eta, y_eta]], det J (n, q), dN/dx (n, q, k, 2)."""
-    J = np.einsum("qia,nib->nqab", dN, xy)
-    det = J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]
-    inv = np.stack([np.stack([J[..., 1, 1], -J[..., 0, 1]], -1),
-                    np.stack([-J[..., 1, 0], J[..., 0, 0]], -1)], -2) / det[..., None, None]
-    dNx = np.einsum("nqba,qia->nqib", inv, dN)
-    return J, det, inv, dNx
+class _Geometry:
+    """Jacobian of the map from (xi, eta) at the quadrature points of a block.
 
-
-def _btdb(B: np.ndarray, C: np.ndarray | None, dA: np.ndarray) -> np.ndarray:
-    """sum_q dA_q B_q^T C B_q as one batched matrix product.
-
-    B (n, q, s, a); C (n, s, s) or None for the identity; dA (n, q) > 0 (checked geometry).
+    J = [[x_xi, y_xi], [x_eta, y_eta]] (n, q) entries, det J (n, q) and the inverse entries
+    ``i00 ... i11`` of J^-1, so that d/dx = i00 d/dxi + i01 d/deta, d/dy = i10 d/dxi + i11 d/deta.
     """
-    n, nq, ns, na = B.shape
-    Bw = B * np.sqrt(dA)[:, :, None, None]
-    CB = Bw if C is None else np.matmul(C[:, None], Bw)
-    return np.matmul(Bw.reshape(n, nq * ns, na).transpose(0, 2, 1), CB.reshape(n, nq * ns, na))
+
+    def __init__(self, xy: np.ndarray, dN: np.ndarray):
+        x, y = xy[..., 0], xy[..., 1]                      # (n, k)
+        Dxi, Deta = dN[..., 0].T, dN[..., 1].T             # (k, q)
+        self.x_xi, self.y_xi = x @ Dxi, y @ Dxi
+        self.x_eta, self.y_eta = x @ Deta, y @ Deta
+        self.det = self.x_xi * self.y_eta - self.y_xi * self.x_eta
+        r = 1.0 / self.det
+        self.i00, self.i01 = self.y_eta * r, -self.y_xi * r
+        self.i10, self.i11 = -self.x_eta * r, self.x_xi * r
+
+    def grad(self, dR: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Physical derivatives (n, q, m) of reference functions with derivatives dR (q, m, 2)."""
+        a, b = dR[None, :, :, 0], dR[None, :, :, 1]
+        return (self.i00[..., None] * a + self.i01[..., None] * b,
+                self.i10[..., None] * a + self.i11[..., None] * b)
 
 
-def _plane_stress(E: np.ndarray, nu: np.ndarray) -> np.ndarray:
-    C = np.zeros((len(E), 3, 3))
-    f = E / (1 - nu**2)
-    C[:, 0, 0] = C[:, 1, 1] = f
-    C[:, 0, 1] = C[:, 1, 0] = f * nu
-    C[:, 2, 2] = f * (1 - nu) / 2
-    return C
+def _plane_stress_rows(s: np.ndarray, nu: np.ndarray, ex, ey, gxy):
+    """Rows L^T (ex, ey, gxy) of the weighted strain operator for the plane-stress matrix
+    s^2 C1, C1 = [[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu)/2]] / (1 - nu^2) = L L^T with the
+    Cholesky factor L = [[1, 0, 0], [nu, sqrt(1 - nu^2), 0], [0, 0, sqrt((1 - nu)/2)]] / sqrt(1 - nu^2),
+    so that B^T (s^2 C1) B = (s L^T B)^T (s L^T B).
+
+    s (n, q) > 0; nu (n,); ex, ey, gxy: coefficient arrays (n, q, ...) or None (zero).
+    Returns the three rows (None where zero)."""
+    ref = next(a for a in (ex, ey, gxy) if a is not None)
+    tail = (1,) * (ref.ndim - 2)
+    c1 = s.reshape(s.shape + tail)
+    c0 = c1 / np.sqrt(1.0 - nu**2).reshape((-1, 1) + tail)
+    c2 = c0 * np.sqrt(0.5 * (1.0 - nu)).reshape((-1, 1) + tail)
+    nuc = nu.reshape((-1, 1) + tail)
+    if ey is None:
+        r0 = None if ex is None else c0 * ex
+    else:
+        r0 = c0 * (nuc * ey) if ex is None else c0 * (ex + nuc * ey)
+    return r0, (None if ey is None else c1 * ey), (None if gxy is None else c2 * gxy)
 
 
-# ----------------------------------------------------------------------------------------
-# membrane with drilling rotation (Allman field + Hughes-Brezzi penalty), any k = 3, 4
-# ----------------------------------------------------------------------------------------
-def _membrane(xy, N, dNx, M, dMx, det, w, t, E, nu, drilling_factor):
-    """Local membrane + drilling stiffness (n, 6k, 6k)."""
-    n, k = xy.shape[:2]
-    nq = N.shape[0]
-    edge = np.roll(xy, -1, axis=1) - xy                  # edge k: node k -> node k+1
-    dx, dy = edge[..., 0], edge[..., 1]
-    # Allman edge terms: coefficient of theta_i in u and v (and their x, y derivatives)
-    # edge k adds M_k (theta_{k+1} - theta_k) (dy_k, -dx_k) / 8; only the strains are needed
-    dPu = dMx * dy[:, None, :, None] / 8.0                # (n, q, edges, 2)
-    dPv = -dMx * dx[:, None, :, None] / 8.0
-    dGu = np.roll(dPu, 1, axis=2) - dPu                   # theta_i enters edge i-1 (+) and i (-)
-    dGv = np.roll(dPv, 1, axis=2) - dPv
-    B = np.zeros((n, nq, 3, k, 6))
-    B[:, :, 0, :, 0] = dNx[..., 0]
-    B[:, :, 0, :, 5] = dGu[..., 0]
-    B[:, :, 1, :, 1] = dNx[..., 1]
-    B[:, :, 1, :, 5] = dGv[..., 1]
-    B[:, :, 2, :, 0] = dNx[..., 1]
-    B[:, :, 2, :, 1] = dNx[..., 0]
-    B[:, :, 2, :, 5] = dGu[..., 1] + dGv[..., 0]
-    # drilling residual theta - (v_x - u_y)/2
-    r = np.zeros((n, nq, k, 6))
-    r[..., 0] = 0.5 * dNx[..., 1]
-    r[..., 1] = -0.5 * dNx[..., 0]
-    r[..., 5] = N[None] - 0.5 * (dGv[..., 0] - dGu[..., 1])
-    B = B.reshape(n, nq, 3, 6 * k)
-    r = r.reshape(n, nq, 6 * k)
-    dA = det * w[None]                                    # (n, q)
-    C = _plane_stress(E, nu) * t[:, None, None]
+_WORK = threading.local()
+
+
+def _workspace(name: str, shape: tuple) -> np.ndarray:
+    """Scratch array ``shape`` reused by later batches and calls (one set per thread).
+
+    Fresh pages for the large temporaries of every batch cost more than the arithmetic on
+    them.  The array is zero-filled when it is created only: each user writes the same
+    entries on every use, so the entries it never writes stay zero.
+    """
+    cache = _WORK.__dict__.setdefault("arrays", {})
+    buf = cache.get(name)
+    if buf is None or buf.shape[1:] != tuple(shape[1:]) or buf.shape[0] < shape[0]:
+        buf = cache[name] = np.zeros((max(shape[0], CHUNK),) + tuple(shape[1:]))
+    return buf[:shape[0]]
+
+
+def _put(dest: np.ndarray, slot: tuple, *groups) -> None:
+    """dest[:, g][(..., ) + slot] = groups[g] for the row groups that are not None (zero-initialised)."""
+    for g, p in enumerate(groups):
+        if p is not None:
+            dest[(slice(None), g, Ellipsis) + slot] = p
+
+
+def _global_stiffness(fill_membrane, fill_plate, n_plate: int, R: np.ndarray, z: np.ndarray, nq: int,
+                      out: np.ndarray | None = None) -> np.ndarray:
+    """K = G^T G in global DOFs (n, 6k, 6k) from the weighted strain rows of the flat element.
+
+    The rows live in B (n, groups, q, k, 2, 3): per row and node the local coefficients of
+    the translation and rotation triplets.  ``fill_membrane(Bm)`` writes the four membrane /
+    drilling groups (u, v, theta_z into slots (0, 0), (0, 1), (1, 2)), ``fill_plate(Bp)`` the
+    ``n_plate`` plate groups (w, theta_x, theta_y into (0, 2), (1, 0), (1, 1)).  The rows are
+    carried to global DOFs by the per-node map of :func:`frames.shell_transformation`: the
+    rigid link u_p = u - z theta_y, v_p = v + z theta_x adds z c_v and -z c_u to the theta_x,
+    theta_y coefficients of a membrane row, and the rotation maps each local coefficient
+    triplet c to c R.  So G = B T and G^T G = T^T (sum_q B^T C B) T exactly; the product is
+    one symmetric rank update per element (an exactly symmetric result).
+    """
+    n, k = z.shape
+    ng = 4 + n_plate
+    B = _workspace(f"B{k}", (n, ng, nq, k, 2, 3))       # slots never written stay zero
+    Bm = B[:, :4]
+    fill_membrane(Bm)
+    fill_plate(B[:, 4:])
+    zz = z[:, None, None, :]
+    np.multiply(zz, Bm[..., 0, 1], out=Bm[..., 1, 0])
+    np.multiply(-zz, Bm[..., 0, 0], out=Bm[..., 1, 1])
+    G = _workspace(f"G{k}", (n, ng * nq, 6 * k))
+    np.matmul(B.reshape(n, ng * nq * 2 * k, 3), R, out=G.reshape(n, ng * nq * 2 * k, 3))
+    return np.matmul(G.transpose(0, 2, 1), G, out=out)
+
+
+def _membrane_rows(geo: _Geometry, N, dM, xy, w, t, E, nu, drilling_factor, Bm: np.ndarray) -> None:
+    """Write the weighted membrane + drilling rows into Bm (n, 4, q, k, 2, 3), any k = 3, 4.
+
+    Strains eps_x = u_x, eps_y = v_y, gamma_xy = u_y + v_x with the Allman edge terms on
+    theta_z, weighted by the Cholesky factor of t C dA; the Hughes-Brezzi residual
+    theta_z - (v_x - u_y)/2 weighted by sqrt(gamma dA).
+    """
+    k = xy.shape[1]
+    Nx, Ny = geo.grad(_DN_CACHE[k])
+    Mx, My = geo.grad(dM)                                  # (n, q, edges)
+    edge = np.roll(xy, -1, axis=1) - xy                    # edge k: node k -> node k+1
+    dx, dy = edge[:, None, :, 0], edge[:, None, :, 1]
+    # Allman edge terms: edge k adds M_k (theta_{k+1} - theta_k) (dy_k, -dx_k) / 8
+    Pux, Puy = Mx * dy / 8.0, My * dy / 8.0
+    Pvx, Pvy = -Mx * dx / 8.0, -My * dx / 8.0
+    Gux = np.roll(Pux, 1, axis=2) - Pux                    # theta_i enters edge i-1 (+) and i (-)
+    Guy = np.roll(Puy, 1, axis=2) - Puy
+    Gvx = np.roll(Pvx, 1, axis=2) - Pvx
+    Gvy = np.roll(Pvy, 1, axis=2) - Pvy
+    dA = geo.det * w[None]
+    s = np.sqrt((E * t)[:, None] * dA)                     # sqrt(E t dA)
     gamma = drilling_factor * t * E / (2 * (1 + nu))
-    return _btdb(B, C, dA) + _btdb(r[:, :, None, :], None, gamma[:, None] * dA)
+    sd = np.sqrt(gamma[:, None] * dA)[..., None]
+    _put(Bm, (0, 0), *_plane_stress_rows(s, nu, Nx, None, Ny), sd * (0.5 * Ny))
+    _put(Bm, (0, 1), *_plane_stress_rows(s, nu, None, Ny, Nx), sd * (-0.5 * Nx))
+    _put(Bm, (1, 2), *_plane_stress_rows(s, nu, Gux, Gvy, Guy + Gvx), sd * (N[None] - 0.5 * (Gvx - Guy)))
 
 
 # ----------------------------------------------------------------------------------------
 # plates
 # ----------------------------------------------------------------------------------------
-def _bending_matrix(t, E, nu):
-    return _plane_stress(E, nu) * (t**3 / 12.0)[:, None, None]
-
-
-def _mitc4_plate(xy, t, E, nu):
-    """MITC4 plate stiffness (n, 24, 24) in local DOFs (Bathe & Dvorkin 1985)."""
-    n = xy.shape[0]
-    pts, w = gauss_square(2)
-    N, dN = _quad_shape(pts)
-    J, det, inv, dNx = _jacobian(xy, dN)
-    nq = len(w)
-    # bending
-    Bb = np.zeros((n, nq, 3, 4, 6))
-    Bb[:, :, 0, :, 4] = dNx[..., 0]
-    Bb[:, :, 1, :, 3] = -dNx[..., 1]
-    Bb[:, :, 2, :, 4] = dNx[..., 1]
-    Bb[:, :, 2, :, 3] = -dNx[..., 0]
-    Bb = Bb.reshape(n, nq, 3, 24)
-    dA = det * w[None]
-    K = _btdb(Bb, _bending_matrix(t, E, nu), dA)
+def _mitc4_rows(geo: _Geometry, xy, w, t, E, nu, Bp: np.ndarray) -> None:
+    """Write the weighted MITC4 plate rows into Bp (n, 5, q, 4, 2, 3) (Bathe & Dvorkin 1985):
+    curvatures kappa = [theta_y,x, -theta_x,y, theta_y,y - theta_x,x] weighted by the
+    Cholesky factor of D_b dA, assumed transverse shear strains by sqrt(k G t dA)."""
+    pts, _ = _QUAD_RULE
+    Nx, Ny = geo.grad(_DN_CACHE[4])
+    dA = geo.det * w[None]
+    sb = np.sqrt((E * t**3 / 12.0)[:, None] * dA)
     # transverse shear: covariant strains at the tying points
     # gamma_xi = w_xi + theta_y x_xi - theta_x y_xi, tied at (0, -1), (0, 1);
     # gamma_eta = w_eta + theta_y x_eta - theta_x y_eta, tied at (-1, 0), (1, 0)
-    tp = np.array([[0.0, -1.0], [0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]])
-    Nt, dNt = _quad_shape(tp)
-    Jt = np.einsum("qia,nib->nqab", dNt, xy)              # (n, 4, 2, 2)
-    comp = np.array([0, 0, 1, 1])                         # which covariant component at each point
-    cov = np.zeros((n, 4, 4, 6))
-    for p in range(4):
-        a = comp[p]
-        cov[:, p, :, 2] = dNt[p, :, a]
-        cov[:, p, :, 4] = Nt[p][None, :] * Jt[:, p, a, 0][:, None]
-        cov[:, p, :, 3] = -Nt[p][None, :] * Jt[:, p, a, 1][:, None]
-    cov = cov.reshape(n, 4, 24)
+    Nt, Dt = _TYING
+    xa, ya = xy[..., 0] @ Dt, xy[..., 1] @ Dt              # (n, 4): x_a, y_a at tying point p
+    cov_w = Dt.T[None]                                     # (1, 4, k)
+    cov_y = Nt[None] * xa[..., None]                       # (n, 4, k)
+    cov_x = -Nt[None] * ya[..., None]
     xi, eta = pts[:, 0], pts[:, 1]
-    g_xi = 0.5 * (1 - eta)[None, :, None] * cov[:, None, 0] + 0.5 * (1 + eta)[None, :, None] * cov[:, None, 1]
-    g_eta = 0.5 * (1 - xi)[None, :, None] * cov[:, None, 2] + 0.5 * (1 + xi)[None, :, None] * cov[:, None, 3]
-    Bs = np.einsum("nqba,nqaj->nqbj", inv, np.stack([g_xi, g_eta], axis=2))
-    Gs = SHEAR_FACTOR * t * E / (2 * (1 + nu))
-    return K + _btdb(Bs, None, Gs[:, None] * dA)
+    a0, a1 = 0.5 * (1 - eta)[None, :, None], 0.5 * (1 + eta)[None, :, None]
+    b0, b1 = 0.5 * (1 - xi)[None, :, None], 0.5 * (1 + xi)[None, :, None]
+    ss = np.sqrt((SHEAR_FACTOR * t * E / (2 * (1 + nu)))[:, None] * dA)[..., None]
+    i00, i01 = geo.i00[..., None], geo.i01[..., None]
+    i10, i11 = geo.i10[..., None], geo.i11[..., None]
+
+    def shear(cov):
+        g_xi = a0 * cov[:, None, 0] + a1 * cov[:, None, 1]
+        g_eta = b0 * cov[:, None, 2] + b1 * cov[:, None, 3]
+        return ss * (i00 * g_xi + i01 * g_eta), ss * (i10 * g_xi + i11 * g_eta)
+
+    _put(Bp, (0, 2), None, None, None, *shear(cov_w))
+    _put(Bp, (1, 0), *_plane_stress_rows(sb, nu, None, -Ny, -Nx), *shear(cov_x))
+    _put(Bp, (1, 1), *_plane_stress_rows(sb, nu, Nx, None, Ny), *shear(cov_y))
 
 
-def _dkt_plate(xy, t, E, nu):
-    """DKT plate stiffness (n, 18, 18) in local DOFs (Batoz, Bathe & Ho 1980)."""
+def _dkt_rows(geo: _Geometry, xy, t, E, nu, Bp: np.ndarray) -> None:
+    """Write the weighted DKT plate rows into Bp (n, 3, q, 3, 2, 3) (Batoz, Bathe & Ho 1980)."""
     n = xy.shape[0]
-    pts, w = gauss_triangle3()
-    N6, dN6 = _tri_quadratic(pts)
-    _, _, inv, _ = _jacobian(xy, _tri_shape(pts)[1])
+    w = _TRI_RULE[1]
     # sides s = 0, 1, 2 are Batoz's 4 (2-3), 5 (3-1), 6 (1-2); x_ij = x_i - x_j
     si, sj = np.array([1, 2, 0]), np.array([2, 0, 1])
     xij = xy[:, si, 0] - xy[:, sj, 0]
@@ -324,18 +380,24 @@ def _dkt_plate(xy, t, E, nu):
         Cy[:, i, 1, i] = -1.0
         Cy[:, i, 1, cp], Cy[:, i, 1, cm] = e[:, sp], e[:, sm]
         Cy[:, i, 2, cp], Cy[:, i, 2, cm] = -b[:, sp], -b[:, sm]
-    # d beta / d(x, y) at the quadrature points: (n, q, node, comp, 2)
-    dHx = np.einsum("nba,nicm,qma->nqicb", inv[:, 0], Cx, dN6)
-    dHy = np.einsum("nba,nicm,qma->nqicb", inv[:, 0], Cy, dN6)
+    # d beta / d(x, y) at the quadrature points, (n, q, node, comp) each
     nq = len(w)
-    Bb = np.zeros((n, nq, 3, 3, 6))
-    Bb[:, :, 0, :, 2:5] = dHx[..., 0]                      # kappa_xx = beta_x,x
-    Bb[:, :, 1, :, 2:5] = dHy[..., 1]                      # kappa_yy = beta_y,y
-    Bb[:, :, 2, :, 2:5] = dHx[..., 1] + dHy[..., 0]        # kappa_xy
-    Bb = Bb.reshape(n, nq, 3, 18)
+    D6 = _TRI_DN6.transpose(1, 0, 2).reshape(6, nq * 2)
+
+    def grad(C):
+        H = (C.reshape(n * 9, 6) @ D6).reshape(n, 3, 3, nq, 2).transpose(0, 3, 1, 2, 4)
+        i00, i01 = geo.i00[:, :, None, None], geo.i01[:, :, None, None]
+        i10, i11 = geo.i10[:, :, None, None], geo.i11[:, :, None, None]
+        return i00 * H[..., 0] + i01 * H[..., 1], i10 * H[..., 0] + i11 * H[..., 1]
+
+    Hx_x, Hx_y = grad(Cx)
+    Hy_x, Hy_y = grad(Cy)
     det = 2.0 * _area(xy)
     dA = det[:, None] * w[None]
-    return _btdb(Bb, _bending_matrix(t, E, nu), dA)
+    sb = np.sqrt((E * t**3 / 12.0)[:, None] * dA)
+    rows = _plane_stress_rows(sb, nu, Hx_x, Hy_y, Hx_y + Hy_x)   # (n, q, node, comp) each
+    for c, slot in enumerate(((0, 2), (1, 0), (1, 1))):           # w, theta_x, theta_y
+        _put(Bp, slot, *(r[..., c] for r in rows))
 
 
 def _area(xy: np.ndarray) -> np.ndarray:
@@ -343,56 +405,156 @@ def _area(xy: np.ndarray) -> np.ndarray:
     return 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
 
 
-def _to_global(K_loc: np.ndarray, R: np.ndarray, z: np.ndarray) -> np.ndarray:
-    T = shell_transformation(R, z)
-    K = np.matmul(np.matmul(T.transpose(0, 2, 1), K_loc), T)
-    return 0.5 * (K + np.swapaxes(K, 1, 2))
+# ----------------------------------------------------------------------------------------
+# constant reference data (shape functions at the quadrature and tying points)
+# ----------------------------------------------------------------------------------------
+_QUAD_RULE = gauss_square(2)
+_TRI_RULE = gauss_triangle3()
+_QUAD_N, _QUAD_DN = _quad_shape(_QUAD_RULE[0])
+_QUAD_DM = _quad_midside(_QUAD_RULE[0])[1]
+_TRI_N, _TRI_DN = _tri_shape(_TRI_RULE[0])
+_TRI_DM = _tri_midside(_TRI_RULE[0])[1]
+_TRI_DN6 = _tri_quadratic(_TRI_RULE[0])[1]
+_DN_CACHE = {4: _QUAD_DN, 3: _TRI_DN}
+
+
+def _tying_data():
+    """MITC4 tying points (0, -1), (0, 1) (gamma_xi) and (-1, 0), (1, 0) (gamma_eta):
+    N (4, 4) there and Dt (4 nodes, 4 points), the derivative of N_i along the tied
+    covariant direction (xi for the first two points, eta for the last two)."""
+    tp = np.array([[0.0, -1.0], [0.0, 1.0], [-1.0, 0.0], [1.0, 0.0]])
+    Nt, dNt = _quad_shape(tp)
+    comp = np.array([0, 0, 1, 1])
+    return Nt, np.ascontiguousarray(dNt[np.arange(4), :, comp].T)
+
+
+_TYING = _tying_data()
+
+
+# ----------------------------------------------------------------------------------------
+# element kernels on one chunk (frame, local coordinates and checked properties given)
+# ----------------------------------------------------------------------------------------
+def _quad4_k(geo, R, xy, z, t, E, nu, drilling_factor, out=None):
+    w = _QUAD_RULE[1]
+    return _global_stiffness(lambda Bm: _membrane_rows(geo, _QUAD_N, _QUAD_DM, xy, w, t, E, nu, drilling_factor, Bm),
+                             lambda Bp: _mitc4_rows(geo, xy, w, t, E, nu, Bp), 5, R, z, len(w), out)
+
+
+def _tri3_k(geo, R, xy, z, t, E, nu, drilling_factor, out=None):
+    w = _TRI_RULE[1]
+    return _global_stiffness(lambda Bm: _membrane_rows(geo, _TRI_N, _TRI_DM, xy, w, t, E, nu, drilling_factor, Bm),
+                             lambda Bp: _dkt_rows(geo, xy, t, E, nu, Bp), 3, R, z, len(w), out)
+
+
+def _shape_products(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """(weights (q,), N_i N_j (q, k k)) of the mass rule: int N_i N_j dA = sum_q det_q w_q N_i N_j."""
+    N, w = (_QUAD_N, _QUAD_RULE[1]) if k == 4 else (_TRI_N, _TRI_RULE[1])
+    return w, (N[:, :, None] * N[:, None, :]).reshape(len(w), k * k)
+
+
+_NN = {4: _shape_products(4), 3: _shape_products(3)}
+
+
+def _mass_kernel(geo, R, xy, z, m_t, m_r, *, lumped: bool, out: np.ndarray) -> None:
+    """Mass (n, 6k, 6k) in global axes, written into ``out``.
+
+    Local node block (a, b): NN_ab diag(m_t I, m_r I) with NN_ab = int N_a N_b dA.  Through the
+    transformation of :func:`frames.shell_transformation` (rigid link S_a = z_a [e3]x, then R)
+    the global block is, with n the unit normal,
+    NN_ab [[m_t I, m_t z_b [n]x], [-m_t z_a [n]x, m_t z_a z_b (I - n n^T) + m_r I]]
+    (R^T [e3]x R = [n]x and R^T diag(1, 1, 0) R = I - n n^T for the orthonormal frame R).
+    """
+    n, k = xy.shape[:2]
+    w, P = _NN[k]
+    NN = ((geo.det * w[None]) @ P).reshape(n, k, k)             # exact for the rule's degree
+    Mv = out.reshape(n, k, 6, k, 6)
+    if lumped:
+        s = NN.sum(axis=2)                                       # row sums = int N_i dA
+        out[...] = 0.0
+        diag = out.reshape(n, 36 * k * k)[:, ::6 * k + 1].reshape(n, k, 6)
+        diag[..., 0:3] = (m_t[:, None] * s)[..., None]
+        diag[..., 3:6] = (m_r[:, None] * s)[..., None]
+        return                        # isotropic per node: diagonal in any axes, no rigid links needed
+    A = m_t[:, None, None] * NN
+    Ar = m_r[:, None, None] * NN
+    if not np.any(z):
+        out[...] = 0.0
+        for d in range(3):
+            Mv[:, :, d, :, d] = A
+            Mv[:, :, 3 + d, :, 3 + d] = Ar
+        return
+    # warped: M_ab = sum_m c_m(a, b) E_m with the 6 x 6 patterns E_m of the block above
+    nv = R[:, 2]                                                 # unit normal in global axes
+    E = _workspace(f"E{k}", (n, 5, 6, 6))                        # entries never written stay zero
+    W = E[:, 1, 0:3, 3:6]                                        # [n]x
+    W[:, 0, 1], W[:, 0, 2], W[:, 1, 2] = -nv[:, 2], nv[:, 1], -nv[:, 0]
+    W[:, 1, 0], W[:, 2, 0], W[:, 2, 1] = nv[:, 2], -nv[:, 1], nv[:, 0]
+    E[:, 2, 3:6, 0:3] = W.transpose(0, 2, 1)
+    E[:, 3, 3:6, 3:6] = np.eye(3)[None] - nv[:, :, None] * nv[:, None, :]
+    i3 = np.arange(3)
+    E[:, 0, i3, i3] = 1.0
+    E[:, 4, 3 + i3, 3 + i3] = 1.0
+    c = _workspace(f"c{k}", (n, k, k, 5))
+    c[..., 0] = A
+    c[..., 1] = A * z[:, None, :]                                # m_t NN_ab z_b
+    c[..., 2] = A * z[:, :, None]                                # m_t NN_ab z_a
+    c[..., 3] = A * (z[:, :, None] * z[:, None, :])              # m_t NN_ab z_a z_b
+    c[..., 4] = Ar
+    blocks = _workspace(f"blocks{k}", (n, k * k, 36))
+    np.matmul(c.reshape(n, k * k, 5), E.reshape(n, 5, 36), out=blocks)
+    Mv[...] = blocks.reshape(n, k, k, 6, 6).transpose(0, 1, 3, 2, 4)
 
 
 # ----------------------------------------------------------------------------------------
 # public kernels
 # ----------------------------------------------------------------------------------------
-#: elements per chunk of the batched kernels (bounds the temporaries to a few tens of MB)
-CHUNK: int = 4096
+#: elements per internal batch of the kernels: the temporaries of one batch (about 1 kB per
+#: element per array) stay in the L2 cache
+CHUNK: int = 256
 
 
-def _chunked(kernel, n: int, nd: int, *arrays) -> np.ndarray:
-    """Run ``kernel(*arrays[sl])`` over slices of CHUNK elements into one (n, nd, nd) array."""
-    out = np.empty((n, nd, nd))
+def _drilling(n: int, drilling_factor) -> np.ndarray:
+    f = float(DRILLING_FACTOR if drilling_factor is None else drilling_factor)
+    if not (np.isfinite(f) and f >= 0.0):
+        raise ModelError(f"shell drilling factor must be finite and >= 0 (recommended 0.1 ... 1), got {f!r}")
+    return np.full(n, f)
+
+
+def _matrices(xyz, k, kprops, mprops, lumped=False):
+    """(K or None, M or None) of a block: frame and checks once, then the kernels per CHUNK.
+
+    kprops: (thickness, E, nu, drilling_factor) or None; mprops: (thickness, rho, nsm) or None.
+    """
+    xyz, R, xy, z = _prepare(xyz, k)
+    n = len(xyz)
+    nd = 6 * k
+    K = M = None
+    if kprops is not None:
+        thickness, E, nu, fac = kprops
+        kp = _check_props(n, thickness=thickness, E=E, nu=nu) + (_drilling(n, fac),)
+        K = np.empty((n, nd, nd))
+    if mprops is not None:
+        thickness, rho, nsm = mprops
+        t, rho, nsm = _check_props(n, thickness=thickness, rho=rho, nsm=nsm)
+        mp = (rho * t + nsm, rho * t**3 / 12.0)                  # mass and rotary inertia per area
+        M = np.empty((n, nd, nd))
+    kernel = _quad4_k if k == 4 else _tri3_k
     for a in range(0, n, CHUNK):
         sl = slice(a, min(a + CHUNK, n))
-        out[sl] = kernel(*(x[sl] for x in arrays))
-    return out
-
-
-def _quad4_k(R, xy, z, t, E, nu, drilling_factor):
-    pts, w = gauss_square(2)
-    N, dN = _quad_shape(pts)
-    M, dM = _quad_midside(pts)
-    _, det, inv, dNx = _jacobian(xy, dN)
-    dMx = np.einsum("nqba,qia->nqib", inv, dM)
-    K = _membrane(xy, N, dNx, M, dMx, det, w, t, E, nu, drilling_factor)
-    K += _mitc4_plate(xy, t, E, nu)
-    return _to_global(K, R, z)
-
-
-def _tri3_k(R, xy, z, t, E, nu, drilling_factor):
-    pts, w = gauss_triangle3()
-    N, dN = _tri_shape(pts)
-    M, dM = _tri_midside(pts)
-    _, det, inv, dNx = _jacobian(xy, dN)
-    dMx = np.einsum("nqba,qia->nqib", inv, dM)
-    K = _membrane(xy, N, dNx, M, dMx, det, w, t, E, nu, drilling_factor)
-    K += _dkt_plate(xy, t, E, nu)
-    return _to_global(K, R, z)
+        geo = _Geometry(xy[sl], _DN_CACHE[k])
+        if K is not None:
+            kernel(geo, R[sl], xy[sl], z[sl], *(p[sl] for p in kp), out=K[sl])
+        if M is not None:
+            _mass_kernel(geo, R[sl], xy[sl], z[sl], *(p[sl] for p in mp), lumped=bool(lumped), out=M[sl])
+    return K, M
 
 
 def _stiffness(xyz, k, thickness, E, nu, drilling_factor):
-    xyz, R, xy, z = _prepare(xyz, k)
-    n = len(xyz)
-    t, E, nu = _check_props(n, thickness=thickness, E=E, nu=nu)
-    fac = np.full(n, DRILLING_FACTOR if drilling_factor is None else float(drilling_factor))
-    return _chunked(_quad4_k if k == 4 else _tri3_k, n, 6 * k, R, xy, z, t, E, nu, fac)
+    return _matrices(xyz, k, (thickness, E, nu, drilling_factor), None)[0]
+
+
+def _mass(xyz, k, thickness, rho, nsm, lumped):
+    return _matrices(xyz, k, None, (thickness, rho, nsm), lumped)[1]
 
 
 def quad4_stiffness(xyz: np.ndarray, thickness, E, nu, drilling_factor: float | None = None) -> np.ndarray:
@@ -415,40 +577,6 @@ def tri3_stiffness(xyz: np.ndarray, thickness, E, nu, drilling_factor: float | N
     return _stiffness(xyz, 3, thickness, E, nu, drilling_factor)
 
 
-def _mass_kernel(R, xy, z, m_t, m_r, *, lumped: bool):
-    n, k = xy.shape[:2]
-    if k == 4:
-        pts, w = gauss_square(2)
-        N, dN = _quad_shape(pts)
-    else:
-        pts, w = gauss_triangle3()
-        N, dN = _tri_shape(pts)
-    _, det, _, _ = _jacobian(xy, dN)
-    NN = np.einsum("nq,qi,qj->nij", det * w[None], N, N)      # int N_i N_j dA, exact
-    if lumped:
-        s = NN.sum(axis=2)                                       # row sums = int N_i dA
-        diag = np.zeros((n, k, 6))
-        diag[..., 0:3] = (m_t[:, None] * s)[..., None]
-        diag[..., 3:6] = (m_r[:, None] * s)[..., None]
-        out = np.zeros((n, 6 * k, 6 * k))
-        idx = np.arange(6 * k)
-        out[:, idx, idx] = diag.reshape(n, 6 * k)
-        return out   # isotropic per node: diagonal in any axes, no rigid links needed
-    Ml = np.zeros((n, k, 6, k, 6))
-    for d in range(6):
-        Ml[:, :, d, :, d] = (m_t if d < 3 else m_r)[:, None, None] * NN
-    return _to_global(Ml.reshape(n, 6 * k, 6 * k), R, z)
-
-
-def _mass(xyz, k, thickness, rho, nsm, lumped):
-    xyz, R, xy, z = _prepare(xyz, k)
-    n = len(xyz)
-    t, rho, nsm = _check_props(n, thickness=thickness, rho=rho, nsm=nsm)
-    m_t = rho * t + nsm                                          # translational mass per area
-    m_r = rho * t**3 / 12.0                                      # rotary inertia per area
-    return _chunked(partial(_mass_kernel, lumped=bool(lumped)), n, 6 * k, R, xy, z, m_t, m_r)
-
-
 def quad4_mass(xyz: np.ndarray, thickness, rho, nsm, lumped: bool = False) -> np.ndarray:
     """Mass (n, 24, 24) of 4-node flat shells in global axes.
 
@@ -465,5 +593,17 @@ def tri3_mass(xyz: np.ndarray, thickness, rho, nsm, lumped: bool = False) -> np.
     return _mass(xyz, 3, thickness, rho, nsm, lumped)
 
 
-__all__ = ["quad4_stiffness", "quad4_mass", "tri3_stiffness", "tri3_mass", "quad4_warp",
+def shell_matrices(xyz: np.ndarray, thickness, E, nu, rho, nsm, lumped: bool = False, want_k: bool = True,
+                   drilling_factor: float | None = None) -> tuple[np.ndarray | None, np.ndarray]:
+    """(K, M) of a block of 3- or 4-node flat shells (xyz (n, 3, 3) or (n, 4, 4)), as
+    :func:`quad4_stiffness` / :func:`tri3_stiffness` and :func:`quad4_mass` / :func:`tri3_mass`
+    with the frame and the geometry checks computed once; K is None when ``want_k`` is False."""
+    xyz = np.asarray(xyz, dtype=float)
+    k = xyz.shape[1] if xyz.ndim == 3 else 0
+    if k not in (3, 4):
+        raise ValueError(f"expected node coordinates of shape (n, 3 or 4, 3), got {xyz.shape}")
+    return _matrices(xyz, k, (thickness, E, nu, drilling_factor) if want_k else None, (thickness, rho, nsm), lumped)
+
+
+__all__ = ["quad4_stiffness", "quad4_mass", "tri3_stiffness", "tri3_mass", "shell_matrices", "quad4_warp",
            "DRILLING_FACTOR", "SHEAR_FACTOR", "MAX_WARP_RATIO"]

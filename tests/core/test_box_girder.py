@@ -60,8 +60,16 @@ def test_torsion_frequency_matches_saint_venant():
     J = 4 * (a * a) ** 2 * t / (4 * a)
     Ip = 4 * t * (a**3 / 12 + a * (a / 2) ** 2)
     f_sv = 1 / (2 * g.length) * np.sqrt(G * J / (g.rho * Ip))
-    # the torsion mode: equal kinetic energy in uy and uz, little in ux
-    tors = [r for r in res.rows[6:] if abs(r.energy_fraction["uy"] - r.energy_fraction["uz"]) < 0.1
-            and r.energy_fraction["uy"] > 0.3]
-    assert tors, "no torsion mode among the first 12"
+    # the torsion mode: its section motion is a rotation about the girder axis.  Equal uy and uz
+    # energy is not a test: the square section's bending pairs are degenerate and the eigen solver
+    # may return any mix of them.  Fraction of |u|^2 along e_theta = x_hat x r / |r| (r from the
+    # section centre) over the translations of all nodes: about 1 for torsion (the warping ux of
+    # a square box is small), about 1/2 for any bending combination.
+    wall = np.max(np.abs(res.model.xyz[:, 1:] - [0.0, g.depth / 2]), axis=1) > 0.49 * g.breadth
+    u = res.mode_shapes().reshape(res.model.n_nodes, 6, -1)[wall, :3, :]
+    r = res.model.xyz[wall, 1:] - [0.0, g.depth / 2]          # the walls (not the diaphragms' inner nodes)
+    e_theta = np.stack([np.zeros(len(r)), -r[:, 1], r[:, 0]], 1) / np.linalg.norm(r, axis=1)[:, None]
+    along = np.sum(np.einsum("nd,ndm->nm", e_theta, u) ** 2, axis=0) / np.sum(u**2, axis=(0, 1))
+    tors = [res.rows[i] for i in range(6, len(res.rows)) if along[i] > 0.8]
+    assert tors, f"no torsion mode among the first 12 (fractions {np.round(along, 2)})"
     assert tors[0].frequency_hz == pytest.approx(f_sv, rel=0.03)
