@@ -39,7 +39,7 @@ class DofMap:
     constrained: np.ndarray
     unstiffened: np.ndarray
     unstiffened_mass: np.ndarray
-    #: DOFs that rigid links (RBE2) make follow a master node
+    #: DOFs that rigid links (RBE2) make follow a master node, or that equations eliminate
     dependent: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @property
@@ -62,10 +62,11 @@ class DofMap:
 class AssembledSystem:
     """K and M on the free DOFs, plus the full matrices and the DOF map.
 
-    With rigid links the displacements are u = T q: ``T`` (n_total, n_total) is the identity
-    except on the dependent DOFs, whose rows carry the rigid-body coefficients on the master
-    DOFs.  ``K_full`` and ``M_full`` are then T^T K T and T^T M T (zero on dependent DOFs);
-    ``T`` is None without rigid links.
+    With rigid links or linear constraints (``Model.equations``) the displacements are
+    u = T q: ``T`` (n_total, n_total) is the identity except on the dependent DOFs, whose rows
+    carry the rigid-body (or equation) coefficients on the independent DOFs.  ``K_full`` and
+    ``M_full`` are then T^T K T and T^T M T (zero on dependent DOFs); ``T`` is None without
+    rigid links and equations.
     """
 
     K: sp.csr_matrix
@@ -311,7 +312,7 @@ def assemble_system(model: Model, lumped: bool = False, validate: bool = True) -
         model.validate()
     K, M = assemble_full(model, lumped=lumped)
     n = K.shape[0]
-    T, dependent = rigid_link_transformation(model)
+    T, dependent = constraint_transformation(model)
     if T is not None:
         K = (T.T @ K @ T).tocsr()
         M = (T.T @ M @ T).tocsr()
@@ -343,11 +344,45 @@ def rigid_link_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.nd
     DOFs are zero (no link chains: ``Model.validate`` refuses them), so T^T K T has zero rows
     and columns there and the DOFs are removed like constrained ones.
     """
-    rl = model.rigid_links
-    empty = np.zeros(0, dtype=np.int64)
-    if len(rl) == 0:
-        return None, empty
+    return _transformation(model, [_rigid_link_rows(model)])
+
+
+def constraint_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.ndarray]:
+    """u = T q for the rigid links and the linear constraints (``Model.equations``) together.
+
+    An equation sum_k c_k u_k = 0 with dependent first term gives the row
+    u_dep = -sum_{k>0} (c_k / c_0) u_k.  ``Model.validate`` refuses chains and DOFs dependent
+    twice, so the rows of the two kinds never overlap and T is one substitution.  Returns
+    (T, sorted dependent DOFs), or (None, empty) when the model has neither.
+    """
+    return _transformation(model, [_rigid_link_rows(model), _equation_rows(model)])
+
+
+_Rows = tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray], np.ndarray]
+
+
+def _transformation(model: Model, parts: list[_Rows]) -> tuple[sp.csr_matrix | None, np.ndarray]:
+    dep = np.concatenate([p[3] for p in parts])
+    if len(dep) == 0:
+        return None, dep
     n = model.n_nodes * DOFS_PER_NODE
+    rows = [r for p in parts for r in p[0]]
+    cols = [c for p in parts for c in p[1]]
+    vals = [v for p in parts for v in p[2]]
+    keep = np.setdiff1d(np.arange(n), dep)
+    rows.append(keep)
+    cols.append(keep)
+    vals.append(np.ones(len(keep)))
+    T = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    T.eliminate_zeros()
+    return T, np.sort(dep)
+
+
+def _rigid_link_rows(model: Model) -> _Rows:
+    """Entries (rows, columns, values) of T on the rigid links' dependent DOFs, and those DOFs."""
+    rl = model.rigid_links
+    if len(rl) == 0:
+        return [], [], [], np.zeros(0, dtype=np.int64)
     rm = model.node_rows(rl.master, "rigid links")
     rs = model.node_rows(rl.slave, "rigid links")
     r = model.xyz[rs] - model.xyz[rm]                           # (links, 3)
@@ -362,10 +397,18 @@ def rigid_link_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.nd
     rows += [dep[tr], dep[tr]]
     cols += [m0[tr] + 3 + a[tr], m0[tr] + 3 + b[tr]]
     vals += [r[link[tr], b[tr]], -r[link[tr], a[tr]]]
-    keep = np.setdiff1d(np.arange(n), dep)
-    rows.append(keep)
-    cols.append(keep)
-    vals.append(np.ones(len(keep)))
-    T = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-    T.eliminate_zeros()
-    return T, np.sort(dep)
+    return rows, cols, vals, dep
+
+
+def _equation_rows(model: Model) -> _Rows:
+    """Entries of T on the equations' dependent DOFs: u_dep = -sum_{k>0} (c_k / c_0) u_k."""
+    eq = model.equations
+    if len(eq) == 0:
+        return [], [], [], np.zeros(0, dtype=np.int64)
+    gdof = DOFS_PER_NODE * model.node_rows(eq.node, "equations") + eq.dof
+    first = eq.first
+    term_eq = eq.equation_of_term
+    other = np.ones(len(gdof), dtype=bool)
+    other[first] = False
+    dep = gdof[first]
+    return [dep[term_eq[other]]], [gdof[other]], [-eq.coef[other] / eq.coef[first][term_eq[other]]], dep

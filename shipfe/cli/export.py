@@ -77,8 +77,11 @@ def run_export(args: argparse.Namespace) -> int:
                         step=f"*STEP\n*FREQUENCY\n{args.n_modes}\n*END STEP")
     else:
         raise InputFormatError(f"unknown output extension {suffix!r}; use .bdf, .dat, .nas or .inp", path=str(args.to))
+    extra = "".join(f", {n} {what}" for n, what in ((len(model.directional_masses), "nodes with added mass"),
+                                                     (len(model.rigid_links), "rigid links"),
+                                                     (len(model.equations), "equations")) if n)
     print(f"model {args.model}: {model.n_nodes} nodes, {model.n_elements} elements, "
-          f"{len(model.point_masses)} point masses, {len(model.springs)} springs")
+          f"{len(model.point_masses)} point masses, {len(model.springs)} springs{extra}")
     print(f"wrote {out}")
     return 0
 

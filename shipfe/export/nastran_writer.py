@@ -107,6 +107,10 @@ def _cell(v, width: int) -> str:
 def write_bdf(model: Model, path: Union[str, os.PathLike], *, n_modes: int = 20, title: str | None = None) -> Path:
     """Write ``model`` as a NASTRAN SOL 103 deck at ``path`` (atomically, never over an input)."""
     model.validate()
+    if len(model.equations):
+        raise ModelError(f"model {model.name!r}: its {len(model.equations)} linear constraint equation(s) "
+                         "(*EQUATION) cannot be written as NASTRAN bulk data yet (no MPC cards); "
+                         "export it as an Abaqus/CalculiX deck instead")
     path = Path(path)
     src = model.meta.get("source")
     write_atomic(path, lambda tmp: _write(model, tmp, n_modes, title), [Path(src)] if src else None)

@@ -126,6 +126,37 @@ class RigidLinks:
         return len(self.master)
 
 
+@dataclass
+class LinearConstraints:
+    """Homogeneous linear multi-point constraints (Abaqus ``*EQUATION``, NASTRAN MPC), one
+    equation sum_k c_k u_k = 0 each, in a flat (CSR-like) layout.
+
+    Equation i has the terms ``ptr[i]`` .. ``ptr[i+1] - 1`` of ``node`` (user node IDs),
+    ``dof`` (0..5, ux..rz) and ``coef``; its first term is the dependent DOF, eliminated as
+    u_dep = -sum_{k>0} (c_k / c_0) u_k (Abaqus Analysis User's Guide, "Linear constraint
+    equations": the first DOF of an equation is the one eliminated).
+    """
+
+    ptr: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
+    node: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    dof: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    coef: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    label: list[str] = field(default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.ptr) - 1
+
+    @property
+    def first(self) -> np.ndarray:
+        """(n,) position of each equation's dependent term in the term arrays."""
+        return self.ptr[:-1]
+
+    @property
+    def equation_of_term(self) -> np.ndarray:
+        """(n_terms,) the equation each term belongs to."""
+        return np.repeat(np.arange(len(self)), np.diff(self.ptr))
+
+
 class Model:
     """A finite-element model.
 
@@ -147,6 +178,8 @@ class Model:
         self.axial_springs = AxialSprings()
         self.rigid_links = RigidLinks()
         self.directional_masses = DirectionalMasses()
+        #: general linear constraints (*EQUATION); the first term of each is dependent
+        self.equations = LinearConstraints()
         #: single-point constraints: (n, 2) rows of (node ID, DOF index 0..5), value zero
         self.spc = np.zeros((0, 2), dtype=np.int64)
         #: free-form provenance (source file, generator parameters, ...)
@@ -240,6 +273,39 @@ class Model:
         self.rigid_links = RigidLinks(np.concatenate([r.master, np.full(n, int(master), dtype=np.int64)]),
                                       np.concatenate([r.slave, slaves]),
                                       np.concatenate([r.dofs, np.tile(mask, (n, 1))]), r.label + [label] * n)
+
+    def add_equations(self, n_terms, node, dof, coef, label: str = "") -> None:
+        """Linear constraints sum_k c_k u_k = 0; ``n_terms`` (n,) terms per equation, then the
+        terms of all equations one after the other: ``node`` (user IDs), ``dof`` (0..5 or
+        names), ``coef``.  The first term of each equation is the dependent DOF."""
+        from ..conventions import dof_index
+
+        n_terms = np.atleast_1d(np.asarray(n_terms, dtype=np.int64))
+        node = np.atleast_1d(np.asarray(node, dtype=np.int64))
+        if isinstance(dof, np.ndarray) and dof.dtype.kind in "iu":
+            dof = dof.astype(np.int64).reshape(-1)
+        else:
+            dof = np.array([dof_index(d) if isinstance(d, str) else int(d)
+                            for d in (dof if isinstance(dof, (list, tuple, np.ndarray)) else [dof])], dtype=np.int64)
+        coef = np.atleast_1d(np.asarray(coef, dtype=float))
+        if np.any(n_terms < 1):
+            raise ModelError("equations: every equation needs at least one term; got term counts "
+                             f"{n_terms[:10].tolist()}")
+        if not (len(node) == len(dof) == len(coef) == int(n_terms.sum())):
+            raise ModelError(f"equations: {int(n_terms.sum())} terms announced but node, dof and coef have "
+                             f"{len(node)}, {len(dof)} and {len(coef)} entries")
+        e = self.equations
+        ptr = np.concatenate([e.ptr, e.ptr[-1] + np.cumsum(n_terms)])
+        self.equations = LinearConstraints(ptr, np.concatenate([e.node, node]), np.concatenate([e.dof, dof]),
+                                           np.concatenate([e.coef, coef]), e.label + [label] * len(n_terms))
+
+    def add_equation(self, terms, label: str = "") -> None:
+        """One linear constraint from ``[(node, dof, coef), ...]``; the first term is dependent."""
+        terms = list(terms)
+        if not terms:
+            raise ModelError("equation: no terms")
+        nodes, dofs, coefs = zip(*terms)
+        self.add_equations([len(terms)], list(nodes), list(dofs), list(coefs), label)
 
     def fix(self, nodes, dofs) -> None:
         """Constrain DOFs (indices 0..5 or names) of the given nodes to zero."""
@@ -364,6 +430,7 @@ class Model:
             miss = missing_nodes(np.concatenate([rl.master, rl.slave]))
             if len(miss):
                 problems.append(f"rigid links: nodes {miss[:20].tolist()} do not exist")
+        problems += self._check_equations(missing_nodes)
         for name, nset in self.node_sets.items():
             miss = missing_nodes(nset)
             if len(miss):
@@ -371,10 +438,87 @@ class Model:
         if problems:
             raise ModelError(f"model {self.name!r} has {len(problems)} problem(s):\n  - " + "\n  - ".join(problems))
 
+    def _check_equations(self, missing_nodes) -> list[str]:
+        """Problems of the linear constraints: unknown nodes, DOFs outside 0..5, bad coefficients,
+        a DOF dependent twice (also with rigid links), a dependent DOF that is independent
+        elsewhere (chains) or constrained."""
+        eq = self.equations
+        if len(eq) == 0:
+            return []
+        out: list[str] = []
+        names = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+        def where(i: np.ndarray) -> str:
+            i = np.asarray(i)
+            return ", ".join(f"#{k + 1}" for k in i[:10].tolist()) + (f" (+{len(i) - 10} more)" if len(i) > 10 else "")
+
+        def dofs_text(keys: np.ndarray) -> str:
+            return ", ".join(f"node {k // 6} {names[k % 6]}" for k in keys[:10].tolist()) + \
+                (f" (+{len(keys) - 10} more)" if len(keys) > 10 else "")
+
+        n_terms = np.diff(eq.ptr)
+        if np.any(n_terms < 1):
+            out.append(f"equations {where(np.flatnonzero(n_terms < 1))} have no terms")
+            return out
+        term_eq = eq.equation_of_term
+        miss = missing_nodes(eq.node)
+        if len(miss):
+            bad = np.unique(term_eq[np.isin(eq.node, miss)])
+            out.append(f"equations {where(bad)}: nodes {miss[:20].tolist()} do not exist")
+        bad_dof = (eq.dof < 0) | (eq.dof >= DOFS_PER_NODE)
+        if np.any(bad_dof):
+            out.append(f"equations {where(np.unique(term_eq[bad_dof]))}: DOF indices "
+                       f"{np.unique(eq.dof[bad_dof])[:10].tolist()} are outside 0..5 (ux..rz)")
+        if not np.all(np.isfinite(eq.coef)):
+            out.append(f"equations {where(np.unique(term_eq[~np.isfinite(eq.coef)]))}: non-finite coefficients")
+        first = eq.first
+        zero = eq.coef[first] == 0.0
+        if np.any(zero):
+            out.append(f"equations {where(np.flatnonzero(zero))}: the first (dependent) term has a zero coefficient")
+        # the DOF checks below use the equations whose DOFs are all valid
+        ok_eq = np.ones(len(eq), dtype=bool)
+        ok_eq[term_eq[bad_dof]] = False
+        ok_term = ok_eq[term_eq]
+        keys_all = eq.node * 6 + eq.dof
+        is_dep_term = np.zeros(len(keys_all), dtype=bool)
+        is_dep_term[first] = True
+        keys, is_dep_term = keys_all[ok_term], is_dep_term[ok_term]
+        dep = keys[is_dep_term]
+        rl = self.rigid_links
+        link_idx, link_d = np.nonzero(rl.dofs)
+        link_dep = rl.slave[link_idx] * 6 + link_d
+        dup = _duplicates(np.sort(np.concatenate([dep, link_dep])))
+        if len(dup):
+            out.append(f"equations: these DOFs are dependent twice (in two equations, or an equation and a rigid "
+                       f"link): {dofs_text(dup)}")
+        # independent DOFs: the other terms of the equations and the master DOFs of the rigid links
+        # slave translation d follows the master's d and rotations (d+1, d+2) mod 3; a rotation its d
+        m6 = rl.master[link_idx] * 6
+        tr = link_d < 3
+        link_master = np.concatenate([m6 + link_d, m6[tr] + 3 + (link_d[tr] + 1) % 3,
+                                      m6[tr] + 3 + (link_d[tr] + 2) % 3])
+        indep = np.concatenate([keys[~is_dep_term], link_master])
+        chained = np.intersect1d(dep, indep)
+        if len(chained):
+            out.append(f"equations: these dependent DOFs are also independent in an equation or a rigid link "
+                       f"(chained constraints are not supported; write them in terms of independent DOFs): "
+                       f"{dofs_text(chained)}")
+        chained = np.intersect1d(link_dep, keys[~is_dep_term])
+        if len(chained):
+            out.append(f"equations use DOFs that rigid links make dependent (chained constraints are not "
+                       f"supported; use the master's DOFs): {dofs_text(chained)}")
+        if len(self.spc):
+            both = np.intersect1d(self.spc[:, 0] * 6 + self.spc[:, 1], dep)
+            if len(both):
+                out.append(f"constraints on DOFs that equations make dependent: {dofs_text(both)} "
+                           "(constrain an independent DOF instead)")
+        return out
+
     def __repr__(self) -> str:
         kinds = ", ".join(f"{b.kind}[{b.section}]x{len(b)}" for b in self.blocks)
         return f"Model({self.name!r}: {self.n_nodes} nodes; {kinds}; {len(self.point_masses)} masses; {len(self.springs)} springs)"
 
 
-__all__ = ["Model", "ElementBlock", "PointMasses", "Springs", "AxialSprings", "RigidLinks", "DirectionalMasses", "GROUND", "NODES_PER_KIND",
+__all__ = ["Model", "ElementBlock", "PointMasses", "Springs", "AxialSprings", "RigidLinks", "DirectionalMasses",
+           "LinearConstraints", "GROUND", "NODES_PER_KIND",
            "Material", "ShellSection", "BeamSection", "BarSection"]

@@ -68,3 +68,17 @@ def test_written_deck_is_never_the_input(tmp_path):
     back = _read_bdf(src)
     with pytest.raises(ShipfeError, match="overwrite"):
         write_bdf(back, src)
+
+
+def test_bdf_writer_refuses_linear_constraint_equations(tmp_path):
+    """A model with *EQUATION constraints (read from an .inp) has no NASTRAN form here yet: the
+    writer must say so instead of dropping the constraints silently."""
+    from shipfe.errors import ModelError
+
+    model = mixed_model()
+    constrained = set(model.spc[:, 0].tolist()) if len(model.spc) else set()
+    a, b = [int(i) for i in model.node_ids if int(i) not in constrained][-2:]
+    model.add_equation([(a, 2, 1.0), (b, 2, -1.0)])
+    with pytest.raises(ModelError, match="linear constraint equation"):
+        write_bdf(model, tmp_path / "m.bdf")
+    assert not (tmp_path / "m.bdf").exists()

@@ -232,7 +232,7 @@ def test_calculix_u1_general_section(deck):
 # ----- errors ------------------------------------------------------------------------------
 ERRORS = [
     ("*ORIENTATION", PLATE + "*ORIENTATION, NAME=OR1\n1., 0., 0., 0., 1., 0.\n", r"deck\.inp, line 8, \*ORIENTATION: keyword is not supported"),
-    ("*EQUATION", PLATE + "*EQUATION\n2\n1, 1, 1., 2, 1, -1.\n", r"line 8, \*EQUATION: keyword is not supported"),
+    ("*MPC", PLATE + "*MPC\nBEAM, 1, 2\n", r"line 8, \*MPC: keyword is not supported"),
     ("*TRANSFORM", PLATE + "*TRANSFORM, NSET=A\n1., 0., 0., 0., 1., 0.\n", r"line 8, \*TRANSFORM: "),
     ("*AMPLITUDE", PLATE + "*AMPLITUDE, NAME=A1\n0., 0., 1., 1.\n", r"line 8, \*AMPLITUDE: "),
     ("S8R", PLATE + "*ELEMENT, TYPE=S8R\n5, 1, 2, 3, 4, 1, 2, 3, 4\n", r"line 8, \*ELEMENT: element type S8R is not supported"),

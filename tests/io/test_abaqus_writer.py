@@ -1,6 +1,7 @@
 from pathlib import Path
 """write_inp: round trip read -> write -> read, code-built models, dialects, safety."""
 import os
+import re
 import warnings
 
 import numpy as np
@@ -129,8 +130,13 @@ def test_nsm_is_folded_into_density_with_a_warning(tmp_path):
     m.add_section(ShellSection("deck plate", "steel", 0.012, nsm=24.0))
     with pytest.warns(DeckWriteWarning, match="non-structural mass"):
         b = read_quiet(write_inp(m, tmp_path / "nsm.inp"))
-    rho = b.materials[b.sections["deck_plate"].material].rho
-    assert rho == pytest.approx(7850.0 + 24.0 / 0.012, rel=RTOL)  # rho + nsm / t: same mass per area
+    # other programs see rho + nsm / t (the same mass per area) on a derived material ...
+    text = (tmp_path / "nsm.inp").read_text()
+    dens = re.search(r"\*MATERIAL, NAME=steel_deck_plate_NSM\n\*ELASTIC\n.*\n\*DENSITY\n(.*)\n", text).group(1)
+    assert float(dens) == pytest.approx(7850.0 + 24.0 / 0.012, rel=RTOL)
+    # ... and shipfe reads back the section's own nsm and density from the shipfe-section comment
+    sec = b.sections["deck_plate"]
+    assert sec.nsm == 24.0 and b.materials[sec.material].rho == 7850.0
 
 
 def test_refuses_to_overwrite_the_input_file(tmp_path):

@@ -5,8 +5,10 @@ in CalculiX): ``*HEADING``, ``*NODE``, ``*ELEMENT``, ``*NSET``, ``*ELSET`` (with
 references to other sets), ``*MATERIAL``, ``*ELASTIC`` (isotropic), ``*DENSITY``,
 ``*SHELL SECTION``, ``*BEAM SECTION`` (RECT, PIPE, BOX, I; CalculiX GENERAL for U1),
 ``*BEAM GENERAL SECTION`` (GENERAL), ``*SOLID SECTION`` (truss area), ``*SPRING``, ``*MASS``,
-``*ROTARY INERTIA``, ``*BOUNDARY`` (homogeneous), ``*INCLUDE``, ``*USER ELEMENT`` (CalculiX U1
-beam only).  Everything between ``*STEP`` and ``*END STEP`` is skipped with one
+``*ROTARY INERTIA``, ``*BOUNDARY`` (homogeneous), ``*EQUATION`` (linear constraints: the
+number of terms, then node, DOF, coefficient triples, at most four per line; the first term is
+the dependent DOF; node numbers, not sets; read into ``Model.equations``), ``*INCLUDE``,
+``*USER ELEMENT`` (CalculiX U1 beam only).  Everything between ``*STEP`` and ``*END STEP`` is skipped with one
 :class:`~shipfe.errors.IgnoredInputWarning`; any other keyword is an
 :class:`~shipfe.errors.InputFormatError` naming the file, line and keyword.
 
@@ -27,6 +29,7 @@ spelling of their first appearance.  A section is named after its element set.
 """
 from __future__ import annotations
 
+import dataclasses
 import gc
 import os
 import warnings
@@ -77,11 +80,11 @@ _HANDLERS = {
     "SHELLSECTION": "_kw_section", "BEAMSECTION": "_kw_section", "BEAMGENERALSECTION": "_kw_section",
     "SOLIDSECTION": "_kw_section", "SPRING": "_kw_spring", "MASS": "_kw_mass",
     "ROTARYINERTIA": "_kw_rotary", "BOUNDARY": "_kw_boundary", "INCLUDE": "_kw_include",
-    "USERELEMENT": "_kw_user_element",
+    "USERELEMENT": "_kw_user_element", "EQUATION": "_kw_equation",
 }
 _SUPPORTED = ("*HEADING", "*NODE", "*ELEMENT", "*NSET", "*ELSET", "*MATERIAL", "*ELASTIC", "*DENSITY",
               "*SHELL SECTION", "*BEAM SECTION", "*BEAM GENERAL SECTION", "*SOLID SECTION", "*SPRING", "*MASS",
-              "*ROTARY INERTIA", "*BOUNDARY", "*INCLUDE", "*USER ELEMENT", "*STEP")
+              "*ROTARY INERTIA", "*BOUNDARY", "*EQUATION", "*INCLUDE", "*USER ELEMENT", "*STEP")
 #: Abaqus *BOUNDARY shorthands -> DOFs (1-based)
 _BOUNDARY_SHORTHAND = {
     "ENCASTRE": (1, 2, 3, 4, 5, 6), "PINNED": (1, 2, 3),
@@ -234,6 +237,18 @@ def lines_of(fields: list[str]) -> str:
     return text if len(text) < 80 else text[:77] + "..."
 
 
+#: terms on one *EQUATION data line (Abaqus and CalculiX read at most four)
+_EQUATION_TERMS_PER_LINE = 4
+
+
+def _fields(text: str) -> list[str]:
+    """Comma-separated fields of a data line, trailing empty fields dropped."""
+    fields = [f.strip() for f in text.split(",")]
+    while len(fields) > 1 and fields[-1] == "":
+        fields.pop()
+    return fields if fields != [""] else []
+
+
 def _dofs_of(text: str, block: _Block, ln: int) -> int:
     try:
         d = int(text)
@@ -260,6 +275,8 @@ class _InpReader:
         self.masses: list[_Block] = []
         self.rotaries: list[_Block] = []
         self.spc: list[np.ndarray] = []
+        #: *EQUATION data: (terms per equation, node, DOF 0..5, coef, line of each equation, path)
+        self.equations: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]] = []
         self.user_u1 = False
         self.files: list[str] = []
         self.stack: list[Path] = []
@@ -565,6 +582,89 @@ class _InpReader:
             rows = np.column_stack([np.repeat(nodes, len(dofs)), np.tile(dofs - 1, len(nodes))])
             self.spc.append(rows.astype(np.int64))
 
+    def _kw_equation(self, b: _Block) -> None:
+        """*EQUATION: per equation a line with the number of terms N, then N terms
+        "node, DOF, coefficient", at most four per line (Abaqus Keywords Reference, *EQUATION)."""
+        b.check_params(())
+        lines, lns = b.data()
+        counts: list[int] = []
+        eq_lines: list[int] = []
+        nodes: list[int] = []
+        dofs: list[int] = []
+        coefs: list[float] = []
+        i = 0
+        while i < len(lines):
+            fields = _fields(lines[i])
+            ln = lns[i]
+            if len(fields) != 1:
+                raise b.error(f"expected the number of terms of an equation (one integer), found {len(fields)} "
+                              f"fields: {lines_of(fields)}", line=ln)
+            try:
+                need = int(fields[0])
+            except ValueError:
+                raise b.error(f"number of terms {fields[0]!r} is not an integer", line=ln) from None
+            if need < 1:
+                raise b.error(f"an equation needs at least one term; got {need}", line=ln)
+            counts.append(need)
+            eq_lines.append(ln)
+            i += 1
+            got = 0
+            while got < need:
+                if i >= len(lines):
+                    raise b.error(f"the equation announces {need} terms but only {got} follow", line=ln)
+                fields = _fields(lines[i])
+                tl = lns[i]
+                if len(fields) % 3 or not fields:
+                    raise b.error(f"expected node, DOF, coefficient triples (the equation at line {ln} has "
+                                  f"{need - got} more terms), found {len(fields)} fields: {lines_of(fields)}", line=tl)
+                nt = len(fields) // 3
+                if nt > _EQUATION_TERMS_PER_LINE:
+                    raise b.error(f"{nt} terms on one line: Abaqus and CalculiX read at most "
+                                  f"{_EQUATION_TERMS_PER_LINE}; continue on the next line", line=tl)
+                if got + nt > need:
+                    raise b.error(f"the equation at line {ln} announces {need} terms, this line brings it to "
+                                  f"{got + nt}", line=tl)
+                for t in range(nt):
+                    node_txt, dof_txt, coef_txt = fields[3 * t:3 * t + 3]
+                    try:
+                        node = int(node_txt)
+                    except ValueError:
+                        what = ("a node set: only node numbers are supported in *EQUATION"
+                                if node_txt.upper() in self.nsets else "not a node number")
+                        raise b.error(f"term {got + t + 1}: {node_txt!r} is {what}", line=tl) from None
+                    d = _dofs_of(dof_txt, b, tl)
+                    try:
+                        c = float(coef_txt)
+                    except ValueError:
+                        raise b.error(f"term {got + t + 1}: coefficient {coef_txt!r} is not a number",
+                                      line=tl) from None
+                    if not np.isfinite(c):
+                        raise b.error(f"term {got + t + 1}: coefficient {c!r} is not finite", line=tl)
+                    if got + t == 0 and c == 0.0:
+                        raise b.error("the first term is the dependent DOF and needs a nonzero coefficient", line=tl)
+                    nodes.append(node)
+                    dofs.append(d - 1)
+                    coefs.append(c)
+                got += nt
+                i += 1
+        if counts:
+            self.equations.append((np.array(counts, dtype=np.int64), np.array(nodes, dtype=np.int64),
+                                   np.array(dofs, dtype=np.int64), np.array(coefs), np.array(eq_lines), b.path))
+
+    def _equations(self, node_ids: np.ndarray) -> None:
+        """Equations into the model; a term on an undefined node is an error at its equation's line."""
+        for counts, nodes, dofs, coefs, eq_lines, path in self.equations:
+            bad = ~np.isin(nodes, node_ids)
+            if np.any(bad):
+                eq_of = np.repeat(np.arange(len(counts)), counts)
+                first = int(eq_of[np.argmax(bad)])
+                n_bad = len(np.unique(eq_of[bad]))
+                raise InputFormatError(f"equation refers to nodes that are not defined: "
+                                       f"{unique_ints(nodes[bad])[:20].tolist()}"
+                                       + (f" ({n_bad} equations in this block)" if n_bad > 1 else ""),
+                                       path=path, line=int(eq_lines[first]), keyword="*EQUATION")
+            self.model.add_equations(counts, nodes, dofs, coefs)
+
     # ----- assembling the model ------------------------------------------------------------
     def finish(self) -> Model:
         if self.in_step is not None:
@@ -583,6 +683,7 @@ class _InpReader:
                 raise InputFormatError(f"*BOUNDARY refers to nodes that are not defined: "
                                        f"{unique_ints(rows[bad, 0])[:20].tolist()}", path=str(self.root))
             m.spc = np.unique(np.vstack([m.spc, rows]), axis=0)
+        self._equations(node_ids)
         for s in self.nsets.values():
             m.node_sets[s.name] = s.ids()
         structural = np.concatenate([b.ids for b in m.blocks]) if m.blocks else np.zeros(0, np.int64)
@@ -773,6 +874,31 @@ class _InpReader:
                 vals[k.upper()] = None if v.lower() == "none" else float(v)
         return vals["KY"], vals["KZ"], vals["IP"]
 
+    def _restore_nsm(self, b: _Block, sec):
+        """A section whose non-structural mass write_inp folded into the density: the
+        ``** shipfe-section NAME ... nsm=.. rho=..`` comment gives back nsm and the material's own
+        density, so shipfe reads the model it wrote (other programs see the folded density)."""
+        if not b.prev_comment:
+            return sec
+        words = b.prev_comment[len(_SHIPFE_COMMENT):].split()
+        if not words or words[0].upper() != b.params["ELSET"].upper():
+            return sec
+        vals = {k.upper(): v for k, _, v in (w.partition("=") for w in words[1:])}
+        if "NSM" not in vals or "RHO" not in vals:
+            return sec
+        try:
+            nsm, rho = float(vals["NSM"]), float(vals["RHO"])
+        except ValueError:
+            raise b.error(f"shipfe-section comment: nsm={vals['NSM']!r}, rho={vals['RHO']!r} are not numbers",
+                          line=b.line - 1) from None
+        mat = self.model.materials[sec.material]
+        own = next((m for m in self.model.materials.values()
+                    if m.E == mat.E and m.nu == mat.nu and np.isclose(m.rho, rho, rtol=1e-12, atol=0.0)), None)
+        if own is None:
+            own = Material(f"{mat.name}_RHO", mat.E, mat.nu, rho)
+            self.model.add_material(own)
+        return dataclasses.replace(sec, material=own.name, nsm=nsm)
+
     def _general_material(self, b: _Block, name: str, lines: list[str], lns: Sequence[int]) -> Material:
         """Abaqus-style general section without MATERIAL=: third data line E, G; DENSITY= parameter."""
         if len(lines) < 3:
@@ -873,7 +999,7 @@ class _InpReader:
                 raise b.error(f"elements {elements['ids'][where][taken][:10].tolist()} already have section "
                               f"{other[1].name!r} ({other[0].keyword} at {other[0].path}, line {other[0].line})")
             try:
-                sec = self._section(b, materials)
+                sec = self._restore_nsm(b, self._section(b, materials))
             except ModelError as exc:
                 raise b.error(str(exc)) from None
             sec_of[where] = len(sections)
