@@ -43,8 +43,13 @@ from .damping import Damping
 from .eigen import DEFAULT_SHIFT_HZ, EigenResult, hz_to_lambda, solve_modes
 from .factorization import PardisoHandle, factorize, pardiso_available
 
-#: relative residual ||A x - F|| / ||F|| above which a direct solution is refined or redone
-DIRECT_RESIDUAL_TOL: float = 1e-8
+#: normwise backward error ||A x - F|| / (||A|| ||x|| + ||F||) (infinity norms) above which a
+#: direct solution is refined and then redone with SuperLU.  A relative residual ||r|| / ||F||
+#: is not the right test: near the rigid-body modes (low frequency, free-free) x is large and a
+#: backward-stable solve leaves ||r|| ~ eps ||A|| ||x||, far above eps ||F||.
+DIRECT_BACKWARD_TOL: float = 1e-11
+#: iterative-refinement steps on the PARDISO factors before the SuperLU fallback
+REFINEMENT_STEPS: int = 3
 #: residual vectors whose M-orthonormalisation pivot is below this fraction of the largest
 #: are linearly dependent on the others and dropped
 RESIDUAL_DROP_RTOL: float = 1e-10
@@ -236,6 +241,18 @@ def _coefficients(damping: Damping, w: float) -> tuple[complex, complex]:
     return 1.0 + 1j * (damping.structural_g + w * beta), 1j * w * alpha - w * w
 
 
+def _inf_norm(A: sp.spmatrix) -> float:
+    return float(np.max(np.asarray(abs(A).sum(axis=1)), initial=0.0))
+
+
+def _backward_error(R: np.ndarray, X: np.ndarray, F: np.ndarray, anorm: float) -> float:
+    """Largest normwise backward error over the load columns (Higham, Accuracy and Stability
+    of Numerical Algorithms, 2nd ed., eq. 7.23, infinity norms; ``anorm`` bounds ||A||)."""
+    num = np.abs(R).max(axis=0)
+    den = anorm * np.abs(X).max(axis=0) + np.abs(F).max(axis=0)
+    return float(np.max(num / np.maximum(den, 1e-300)))
+
+
 def direct_response(K: sp.spmatrix, M: sp.spmatrix, F: np.ndarray, freqs_hz, damping: Damping,
                     out_idx: np.ndarray | None = None, backend: str = "auto") -> tuple[np.ndarray, dict]:
     """Direct frequency response on the free DOFs.
@@ -268,6 +285,9 @@ def direct_response(K: sp.spmatrix, M: sp.spmatrix, F: np.ndarray, freqs_hz, dam
     fnorm = np.maximum(np.linalg.norm(F, axis=0), 1e-300)
     worst = 0.0
     t_fac = t_sol = 0.0
+    refinements = fallbacks = 0
+    worst_eta = 0.0
+    k_inf, m_inf = _inf_norm(K), _inf_norm(M)
     for i, fi in enumerate(f):
         cK, cM = _coefficients(damping, 2 * math.pi * fi)
         vals = cK * pat.k + cM * pat.m
@@ -277,26 +297,43 @@ def direct_response(K: sp.spmatrix, M: sp.spmatrix, F: np.ndarray, freqs_hz, dam
         X = solver.solve(F)
         t3 = time.perf_counter()
         A = cK * K + cM * M
-        res = float(np.max(np.linalg.norm(A @ X - F, axis=0) / fnorm))
-        if res > DIRECT_RESIDUAL_TOL and upper:
+        anorm = abs(cK) * k_inf + abs(cM) * m_inf
+        R = F - A @ X
+        eta = _backward_error(R, X, F, anorm)
+        for _ in range(REFINEMENT_STEPS if upper else 0):
+            if eta <= DIRECT_BACKWARD_TOL:
+                break
+            # perturbed pivots: iterative refinement on the same factors first (one solve a step)
+            X = X + solver.solve(R)
+            R = F - A @ X
+            eta = _backward_error(R, X, F, anorm)
+            refinements += 1
+        res = float(np.max(np.linalg.norm(R, axis=0) / fnorm))
+        if eta > DIRECT_BACKWARD_TOL and upper:
             # PARDISO's perturbed pivots were not good enough here: redo this frequency with SuperLU
             if full is None:
                 full = _Pattern(K, M, upper=False)
             alt = _SuperLUComplex(full, None)
             alt.factor(cK * full.k + cM * full.m)
             X = alt.solve(F)
-            res = float(np.max(np.linalg.norm(A @ X - F, axis=0) / fnorm))
+            R = F - A @ X
+            eta = _backward_error(R, X, F, anorm)
+            res = float(np.max(np.linalg.norm(R, axis=0) / fnorm))
+            fallbacks += 1
         if not np.isfinite(res) or res > 1e-4:
             raise SolverError(f"direct harmonic solve at {fi:g} Hz is inaccurate (relative residual {res:.1e}): "
                               "the dynamic matrix is (nearly) singular - an undamped resonance or a mechanism")
         worst = max(worst, res)
+        worst_eta = max(worst_eta, eta)
         x[i] = X[out]
         t_fac += t2 - t1
         t_sol += t3 - t2
     nnz_factor = solver.factor_nnz
     solver.free()
     info = {"backend": backend, "analysis_s": t_an, "factorization_s": t_fac, "solve_s": t_sol,
-            "total_s": time.perf_counter() - t0, "max_relative_residual": worst, "factor_nnz": nnz_factor,
+            "total_s": time.perf_counter() - t0, "max_relative_residual": worst, "max_backward_error": worst_eta,
+            "factor_nnz": nnz_factor,
+            "refinement_steps": refinements, "superlu_fallbacks": fallbacks,
             "n_dofs": int(K.shape[0])}
     return x, info
 

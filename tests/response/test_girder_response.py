@@ -78,3 +78,28 @@ def test_basis_reaches_twice_the_top_frequency(girder):
     assert fr[:b.n_modes].max() < 24.0 <= max(fr.max(), 24.0)
     assert b.eigen.sturm.status == "passed"
     assert b.is_residual.sum() == 1
+
+
+def test_direct_low_frequency_free_free_is_accepted_by_backward_error(girder):
+    """At 0.1 Hz the free-free girder's dynamic matrix is nearly singular (six rigid-body modes at
+    0 Hz): x is large and a backward-stable solve leaves ||r|| ~ eps ||A|| ||x||, far above
+    1e-8 ||F||.  The direct solver must judge it by the normwise backward error (which is at
+    round-off level here), not refine or refactorise it; and the answer must equal the exact
+    rigid-body-dominated one of an independent dense solve to 1e-6 (the condition number,
+    ~(f_elastic / f)^2 ~ 1e5, times eps ~ 1e-16 leaves well under that)."""
+    from shipfe.solvers.harmonic import direct_response, pardiso_available
+    import pytest
+
+    if not pardiso_available():
+        pytest.skip("PARDISO not installed")
+    model, system = girder
+    F = np.zeros((system.n_free, 1), complex)
+    F[np.searchsorted(system.dofmap.free, dof_number(model, int(model.node_ids[0]), "uz")), 0] = 1e4
+    damping = Damping(rayleigh=RayleighDamping.fit(0.2, 0.01, 20.0, 0.01))
+    x, info = direct_response(system.K, system.M, F, [0.1], damping)
+    assert info["max_backward_error"] < 1e-13
+    assert info["refinement_steps"] == 0 and info["superlu_fallbacks"] == 0
+    cK, cM = 1 + 1j * 2 * np.pi * 0.1 * damping.rayleigh.beta, -(2 * np.pi * 0.1) ** 2 + 1j * 2 * np.pi * 0.1 * damping.rayleigh.alpha
+    A = (cK * system.K + cM * system.M).toarray()
+    x_ref = np.linalg.solve(A, F)
+    assert np.max(np.abs(x[0] - x_ref)) < 1e-6 * np.max(np.abs(x_ref))
