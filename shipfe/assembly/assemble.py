@@ -3,10 +3,11 @@ elimination.
 
 Element blocks, springs and point masses couple the 6 DOFs of their nodes completely, so
 K and M are assembled on the node graph: the coupled node pairs are found once from the
-connectivity, element matrices are computed in cache-sized batches and summed into 6x6
-node blocks, which are laid out as CSR by one row gather.  The free-DOF matrices are
-principal submatrices taken in one pass (the full ones are returned unchanged when
-nothing is removed).
+connectivity and fix the CSR structure (6x6 blocks on them); element matrices are computed
+in cache-sized batches and summed straight into the CSR data, six-entry runs at a time.
+Entries at round-off level (|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|)) are dropped.  The
+free-DOF matrices are principal submatrices taken in one pass (the full ones are returned
+unchanged when nothing is removed).
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ import scipy.sparse as sp
 
 from ..conventions import DOF_NAMES, DOFS_PER_NODE
 from ..elements import discrete
+from ..errors import SolverError
 from ..model.model import GROUND, ElementBlock, Model
 from .element_matrices import block_matrices
 
@@ -177,36 +179,128 @@ def _sources(model: Model, lumped: bool, want_k: bool) -> list[_Source]:
     return out
 
 
-def _add_blocks(data: np.ndarray, slots: np.ndarray, mats: np.ndarray, k: int) -> None:
-    """data[slot] += the 6x6 node blocks of ``mats`` (c, 6k, 6k); ``slots`` (c k k,) in
-    (item, a, b) order.  One buffered scatter-add per local node pair (a, b): within it two
-    items share a slot only in odd meshes (then ``np.add.at`` sums the repeats)."""
-    c = mats.shape[0]
-    V = mats.reshape(c, k, DOFS_PER_NODE, k, DOFS_PER_NODE).transpose(1, 3, 0, 2, 4).reshape(k * k, c, -1)
-    S = slots.reshape(c, k * k).T
-    Ss = np.sort(S, axis=1)
-    repeats = np.any(Ss[:, 1:] == Ss[:, :-1], axis=1)
-    for ab in range(k * k):
-        if repeats[ab]:
-            np.add.at(data, S[ab], V[ab])
-        else:
-            data[S[ab]] += V[ab]
-
-
 def _node_block_pattern(sources: list[_Source], n_nodes: int) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
-    """Sorted node-pair slots (I, J) coupled by any source, and each source's slot per
-    (item, a, b)."""
+    """Node-pair pattern of the sources: ``ptr`` (n_nodes + 1,) and ``J`` (nb,), the block
+    sparse rows (pairs (I, J) sorted, node row I holding slots ptr[I]:ptr[I+1]), and each
+    source's slot per (item, a, b), shape (n_items, k, k)."""
     keys = []
     for src in sources:
         r = src.rows.astype(np.int64)
         keys.append((r[:, :, None] * n_nodes + r[:, None, :]).reshape(-1))
-    uniq, inv = np.unique(np.concatenate(keys), return_inverse=True)
-    inv = inv.reshape(-1)
+    uniq, inv = np.unique(np.concatenate(keys) if len(keys) > 1 else keys[0], return_inverse=True)
+    del keys[:]
+    idx_t = np.int32 if len(uniq) < 2**31 else np.int64
+    inv = inv.reshape(-1).astype(idx_t, copy=False)
     parts, off = [], 0
-    for kk in keys:
-        parts.append(inv[off:off + len(kk)])
-        off += len(kk)
-    return uniq // n_nodes, uniq % n_nodes, parts
+    for src in sources:
+        n_items, k = src.rows.shape
+        parts.append(inv[off:off + n_items * k * k].reshape(n_items, k, k))
+        off += n_items * k * k
+    ptr = np.searchsorted(uniq, np.arange(n_nodes + 1, dtype=np.int64) * n_nodes)
+    J = (uniq - np.repeat(np.arange(n_nodes, dtype=np.int64) * n_nodes, np.diff(ptr))).astype(idx_t)
+    return ptr, J, parts
+
+
+class _CsrLayout:
+    """Where the entries of 6x6 node blocks sit in the CSR arrays over the DOFs.
+
+    The DOF rows (I, a) of node row I run over its node blocks t = 0 .. deg_I - 1, six
+    columns each, so entry (a, b) of block slot s = ptr[I] + t sits at
+    36 ptr[I] + 6 a deg_I + 6 t + b: in units of six-entry runs, run
+    ``5 ptr[I] + s + a deg_I``, entry b.  An element matrix (6k, 6k) in its natural layout is
+    k 6 k runs (item, A, a, B) of six entries, each landing on one run of the CSR data, so
+    the matrices are summed in place with no transposed copy and no later conversion.
+    """
+
+    def __init__(self, ptr: np.ndarray, J: np.ndarray, n_nodes: int):
+        d = DOFS_PER_NODE
+        self.n = n = n_nodes * d
+        nb = len(J)
+        self.nnz = nnz = nb * d * d
+        self.idx_t = idx_t = np.int32 if max(nnz, n + 1) < 2**31 else np.int64
+        deg = np.diff(ptr)
+        self.deg = deg.astype(idx_t)
+        self.run0 = ((d - 1) * ptr[:-1]).astype(idx_t)          # 5 ptr[I]: run = run0[I] + s + a deg[I]
+        self.ptr, self.J = ptr, J
+        # indptr: DOF row (I, a) starts at 36 ptr[I] + 6 a deg[I]
+        self.indptr = np.empty(n + 1, dtype=idx_t)
+        self.indptr[:-1] = (d * d * ptr[:-1, None] + d * np.arange(d) * deg[:, None]).reshape(-1)
+        self.indptr[-1] = nnz
+
+    def columns(self, I0: int = 0, I1: int | None = None, width: int = DOFS_PER_NODE) -> np.ndarray:
+        """CSR column indices of node rows I0 .. I1-1 (all by default): run r of DOF row
+        (I, a) belongs to block slot s = r - 5 ptr[I] - a deg_I and holds columns 6 J_s + b.
+        ``width`` 1: the layout of the block diagonals only (run r holds entry b = a)."""
+        d = DOFS_PER_NODE
+        I1 = len(self.deg) if I1 is None else I1
+        r0, r1 = d * int(self.ptr[I0]), d * int(self.ptr[I1])
+        deg = self.deg[I0:I1]
+        first = (self.run0[I0:I1, None] + np.arange(d, dtype=self.idx_t) * deg[:, None]).reshape(-1)
+        per_row = np.repeat(deg, d)
+        slot = np.arange(r0, r1, dtype=self.idx_t)
+        slot -= np.repeat(first, per_row)
+        jj = self.J[slot]
+        del slot
+        jj *= d
+        if width == 1:
+            jj += np.repeat(np.tile(np.arange(d, dtype=self.idx_t), I1 - I0), per_row)
+            return jj
+        cols = np.empty((r1 - r0, d), dtype=self.idx_t)
+        np.add(jj[:, None], np.arange(d, dtype=self.idx_t), out=cols)
+        return cols.reshape(-1)
+
+    def run_offsets(self) -> np.ndarray:
+        """Offset a (0..5) of the diagonal entry (a, a) in each run: the DOF row within its node."""
+        d = DOFS_PER_NODE
+        return np.repeat(np.tile(np.arange(d, dtype=np.int8), len(self.deg)), np.repeat(self.deg, d))
+
+    def targets(self, rows: np.ndarray, slots: np.ndarray) -> np.ndarray:
+        """Run index (c, k, 6, k) of the six-entry runs (item, A, a, B) of the items' matrices:
+        the runs of block slots[item, A, B], DOF row a of node rows[item, A]."""
+        rA = rows.astype(np.int64, copy=False)
+        a = np.arange(DOFS_PER_NODE, dtype=self.idx_t)
+        return ((self.run0[rA][:, :, None, None] + slots[:, :, None, :])
+                + a[None, None, :, None] * self.deg[rA][:, :, None, None])
+
+    def diagonal_positions(self, diag_slot: np.ndarray) -> np.ndarray:
+        """Data positions (6 n_nodes,) of the diagonal entries, from the slot of each block (I, I)."""
+        d = DOFS_PER_NODE
+        a = np.arange(d, dtype=np.int64)
+        run = (self.run0.astype(np.int64) + diag_slot)[:, None] + a * self.deg.astype(np.int64)[:, None]
+        return (d * run + a).reshape(-1)
+
+
+try:    # y += A x for a CSC matrix A and a block of vectors x: the C loop behind ``csc @ dense``
+    from scipy.sparse._sparsetools import csc_matvecs as _csc_matvecs
+except ImportError:  # pragma: no cover - a SciPy without it takes the public path
+    _csc_matvecs = None
+
+
+def _scatter_runs(data6: np.ndarray, targets: np.ndarray, mats: np.ndarray, ones: np.ndarray,
+                  arange: np.ndarray) -> None:
+    """data6[targets[j]] += run j of ``mats`` (its six-entry rows, natural order; single entries
+    for a 1-D ``data6``), repeats summed.
+
+    The sum is a sparse product with a 0/1 matrix holding one entry per column: run j of
+    the batch goes to row targets[j].  SciPy's C kernel of ``csc @ dense`` adds it into
+    ``data6`` in place (unit weights: exact, in the order of j); without that kernel the
+    distinct targets are numbered and the public product is added on them.
+    """
+    d = data6.shape[1] if data6.ndim == 2 else 1
+    t = targets.reshape(-1)
+    m = len(t)
+    if m == 0:
+        return
+    t = t.astype(arange.dtype, copy=False)
+    X = np.ascontiguousarray(mats, dtype=np.float64).reshape(m, d)
+    if int(t.min()) < 0 or int(t.max()) >= len(data6):
+        raise SolverError(f"assembly: a CSR target {int(t.max())} outside the {len(data6)} runs (internal error)")
+    if _csc_matvecs is not None:
+        _csc_matvecs(len(data6), m, d, arange[:m + 1], t, ones[:m], X.reshape(-1), data6.reshape(-1))
+    else:
+        u, local = np.unique(t, return_inverse=True)
+        P = sp.csc_matrix((ones[:m], local.reshape(-1).astype(arange.dtype), arange[:m + 1]), shape=(len(u), m))
+        data6[u] += (P @ X).reshape((len(u),) + data6.shape[1:])
 
 
 def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tuple[sp.csr_matrix | None, sp.csr_matrix]:
@@ -214,8 +308,12 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
 
     Assembled on the node graph: the node pairs that any element couples are found once
     from the connectivity (one sort of n_el k^2 keys, not of n_el (6k)^2 DOF triplets),
-    element matrices are computed in batches of KERNEL_CHUNK and summed into 6x6 node
-    blocks (block sparse row), which are converted to CSR with exact zeros dropped.
+    which fixes the CSR structure (6x6 blocks on those pairs).  Element matrices, computed
+    in batches of KERNEL_CHUNK, are summed straight into the CSR data (see
+    :class:`_CsrLayout`); while every element mass has diagonal 6x6 node blocks (flat
+    shells, point masses without offset) only the block diagonals of M are held.  Entries
+    with |A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|) (exact zeros and the round-off residues of
+    terms that cancel between neighbouring elements) are dropped, see :func:`_compact`.
     """
     nn = model.n_nodes
     n = nn * DOFS_PER_NODE
@@ -223,62 +321,141 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     if not sources:
         empty = sp.csr_matrix((n, n))
         return (empty.copy() if want_k else None), empty
-    I, J, slots = _node_block_pattern(sources, nn)
-    nb = len(I)
-    Kb = np.zeros((nb, DOFS_PER_NODE ** 2)) if want_k else None
-    Mb = np.zeros((nb, DOFS_PER_NODE ** 2))
+    ptr, J, slots = _node_block_pattern(sources, nn)
+    lay = _CsrLayout(ptr, J, nn)
+    d = DOFS_PER_NODE
+    n_runs = lay.nnz // d
+    Kd = np.zeros((n_runs, d)) if want_k else None
+    # mass: while every element mass has diagonal 6x6 node blocks (flat shells, lumped masses)
+    # only the block diagonals are summed, one entry per run (a sixth of the memory)
+    Mdiag, Md = np.zeros(n_runs), None
+    m_max = max(min(src.chunk, len(src.rows)) * (d * src.rows.shape[1] ** 2) for src in sources)
+    ones = np.ones(m_max)
+    arange = np.arange(m_max + 1, dtype=lay.idx_t)
+    ar = np.arange(d)
+    diag_slot = np.full(nn, -1, dtype=np.int64)
     for src, sl in zip(sources, slots):
         k = src.rows.shape[1]
+        ii = np.arange(k)
+        diag_slot[src.rows.reshape(-1)] = sl[:, ii, ii].reshape(-1)
         for a in range(0, len(src.rows), src.chunk):
             s = slice(a, a + src.chunk)
             Ke, Me = src.matrices(s)
-            idx = sl[a * k * k:(a + src.chunk) * k * k]
-            if Ke is not None and Kb is not None:
-                _add_blocks(Kb, idx, Ke, k)
-            if Me is not None:
-                _add_blocks(Mb, idx, Me, k)
-    csr_of_blocks = _block_to_csr_layout(I, J, nn)
-    K = csr_of_blocks(Kb) if want_k else None
-    del Kb
-    return K, csr_of_blocks(Mb)
+            tg = lay.targets(src.rows[s], sl[s])
+            if Ke is not None and Kd is not None:
+                _scatter_runs(Kd, tg, Ke, ones, arange)
+            if Me is None:
+                continue
+            if Md is None:
+                c = len(Me)
+                bd = Me.reshape(c, k, d, k, d)[:, :, ar, :, ar]          # (6, c, k, k): entries (a, a)
+                if np.count_nonzero(bd) == np.count_nonzero(Me):
+                    _scatter_runs(Mdiag, tg, bd.transpose(1, 2, 0, 3), ones, arange)
+                    continue
+                Md = np.zeros((n_runs, d))                               # full blocks from here on
+                Md[np.arange(n_runs), lay.run_offsets()] = Mdiag
+                Mdiag = None
+            _scatter_runs(Md, tg, Me, ones, arange)
+    has_diag = np.repeat(diag_slot >= 0, d)
+    dpos = lay.diagonal_positions(np.maximum(diag_slot, 0))
+    if Md is None:
+        M = _compact(Mdiag, lay, np.where(has_diag, Mdiag[dpos // d], 0.0), width=1)
+    else:
+        M = _compact(Md, lay, np.where(has_diag, Md.reshape(-1)[dpos], 0.0))
+    del Md, Mdiag
+    K = None
+    if want_k:
+        K = _compact(Kd, lay, np.where(has_diag, Kd.reshape(-1)[dpos], 0.0))
+    return K, M
 
 
-def _block_to_csr_layout(I: np.ndarray, J: np.ndarray, n_nodes: int):
-    """A function mapping 6x6 node-block data (nb, 36) on the sorted node pairs (I, J) to
-    the CSR matrix over the DOFs, exact zeros dropped.
+#: entries of the assembled K and M with |A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|) are dropped.
+#: Each A_ij is a sum of element terms bounded by sqrt(A^e_ii A^e_jj) (positive semi-definite
+#: element matrices), whose sum is at most sqrt(A_ii A_jj) (Cauchy-Schwarz): the summation
+#: itself leaves errors of a few 1e-16 of that, so an entry below 1e-14 of it is what is left
+#: of terms that cancel between neighbouring elements (in flat plating the membrane/bending
+#: couplings of the two sides of a node: about 15-20 % of the block pattern of K), not
+#: stiffness or mass.  Dropping them moves the elastic eigenvalues of free-free box girders
+#: and of the example tanker by < 3e-13 relative (first-order perturbation), less than
+#: summing the same element matrices in another order does.
+DROP_RTOL: float = 1e-14
 
-    In CSR order the entries of DOF row (I, a) run over the node blocks t of node row I,
-    six columns each; run (I, a, t) is row a of block ptr[I] + t, i.e. row
-    6 (ptr[I] + t) + a of ``data.reshape(-1, 6)``: one row gather per matrix.
+
+def _negligible(vals: np.ndarray, di: np.ndarray, dj: np.ndarray) -> np.ndarray:
+    """|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|) for entries ``vals`` with diagonals di, dj."""
+    return np.abs(vals) <= DROP_RTOL * np.sqrt(np.abs(di * dj))
+
+
+#: entries per batch of the final compaction (a few MB of temporaries, in cache)
+COMPACT_BATCH: int = 1 << 19
+
+
+def _compact(buf: np.ndarray, lay: _CsrLayout, diag: np.ndarray, width: int = DOFS_PER_NODE) -> sp.csr_matrix:
+    """The CSR matrix of the data in ``buf`` (the full block layout; the matrix takes the
+    buffer over, shrunk in place) without its exact zeros and negligible entries
+    (|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|), ``diag`` = A_ii).
+
+    One pass in batches of node rows: the batch's nonzero entries are found, moved down in
+    ``data`` and their columns (computed per batch) written to a new array, of which only the
+    kept part is ever touched.  ``width`` 1: ``data`` holds the block diagonals only, one
+    entry (a, a) per run.  sqrt(|A_ii A_jj|) <= max |A_ii|, so only the entries below
+    DROP_RTOL max |A_ii| are tested exactly.  The buffers are then shrunk to the kept length
+    in place (a realloc: no copy, the tail is freed), so SciPy has no reason to copy them.
     """
+    data = buf.reshape(-1)
     d = DOFS_PER_NODE
-    n = n_nodes * d
-    nb = len(I)
-    idx_t = np.int32 if max(nb * d * d, n) < 2**31 else np.int64
-    deg = np.bincount(I, minlength=n_nodes)
-    ptr = np.zeros(n_nodes + 1, dtype=np.int64)
-    np.cumsum(deg, out=ptr[1:])
-    deg_r = np.repeat(deg, d)                                   # blocks per DOF row
-    run_ptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(deg_r, out=run_ptr[1:])
-    n_runs = int(run_ptr[-1])
-    row_first = (d * np.repeat(ptr[:-1], d) + np.tile(np.arange(d), n_nodes)).astype(idx_t)
-    t = np.arange(n_runs, dtype=idx_t) - np.repeat(run_ptr[:-1].astype(idx_t), deg_r)
-    runs = np.repeat(row_first, deg_r) + d * t                  # (n_runs,) rows of data.reshape(-1, 6)
-    del t
-    base_col = (d * J.astype(idx_t))[runs // d]
-    cols = (base_col[:, None] + np.arange(d, dtype=idx_t)).reshape(-1)
-    del base_col
-    indptr = (d * run_ptr).astype(idx_t)
+    nn = len(lay.deg)
+    scale = DROP_RTOL * float(np.max(np.abs(diag), initial=0.0))
+    cols_out = np.empty(len(data), dtype=lay.idx_t)
+    per_entry = d * d // (d * width)                     # layout entries per data entry: 1 or 6
+    indptr_w = lay.indptr // per_entry
+    row_nnz = np.zeros(lay.n, dtype=lay.idx_t)
+    per_node = d * width * max(1, int(np.mean(lay.deg)) if nn else 1)
+    step = max(1, COMPACT_BATCH // per_node)
+    w = 0
+    for I0 in range(0, nn, step):
+        I1 = min(nn, I0 + step)
+        p0, p1 = d * width * int(lay.ptr[I0]), d * width * int(lay.ptr[I1])
+        if p1 == p0:
+            continue
+        vals = data[p0:p1]
+        idx = np.flatnonzero(vals)
+        kv = vals[idx]
+        kc = lay.columns(I0, I1, width)[idx]
+        small = np.flatnonzero(np.abs(kv) <= scale)
+        if len(small):
+            starts = indptr_w[d * I0:d * I1 + 1] - p0                  # the batch's rows (in cache)
+            row = d * I0 + np.searchsorted(starts, idx[small], side="right") - 1
+            neg = small[_negligible(kv[small], diag[row], diag[kc[small]])]
+            if len(neg):
+                keep = np.ones(len(kv), dtype=bool)
+                keep[neg] = False
+                idx, kv, kc = idx[keep], kv[keep], kc[keep]
+        m = len(kv)
+        data[w:w + m] = kv
+        cols_out[w:w + m] = kc
+        # kept entries per DOF row of the batch
+        row_nnz[d * I0:d * I1] = np.diff(np.searchsorted(idx, indptr_w[d * I0:d * I1 + 1] - p0))
+        w += m
+    indptr = np.zeros(lay.n + 1, dtype=lay.idx_t)
+    np.cumsum(row_nnz, out=indptr[1:])
+    del data, vals, idx, kv, kc
+    vals, cols = _shrunk(buf, w), _shrunk(cols_out, w)
+    A = sp.csr_matrix((vals, cols, indptr), shape=(lay.n, lay.n), copy=False)
+    A.has_sorted_indices = True
+    return A
 
-    def convert(data: np.ndarray) -> sp.csr_matrix:
-        vals = data.reshape(-1, d)[runs].reshape(-1)
-        A = sp.csr_matrix((vals, cols.copy(), indptr.copy()), shape=(n, n))
-        A.has_sorted_indices = True
-        A.eliminate_zeros()
-        return A
 
-    return convert
+def _shrunk(buf: np.ndarray, n: int) -> np.ndarray:
+    """The first ``n`` entries of the flattened ``buf`` as an array of their own: ``buf``
+    (owning its data, no views left) resized in place, else a copy."""
+    if buf.flags.owndata and buf.flags.c_contiguous and buf.base is None:
+        try:
+            buf.resize(n, refcheck=False)
+            return buf
+        except (ValueError, SystemError):
+            pass
+    return buf.reshape(-1)[:n].copy()
 
 
 def principal_submatrix(A: sp.csr_matrix, keep: np.ndarray) -> sp.csr_matrix:
@@ -320,15 +497,20 @@ def assemble_system(model: Model, lumped: bool = False, validate: bool = True) -
     kind = (np.arange(n) % 6) >= 3
     scale = np.array([np.max(diag[~kind], initial=0.0), np.max(diag[kind], initial=0.0)])
     tol = UNSTIFFENED_RTOL * scale[kind.astype(int)]
-    unstiffened = np.flatnonzero(diag <= tol)
     if len(model.spc):
         rows = model.node_rows(model.spc[:, 0], "constraints")
         constrained = np.unique(rows * DOFS_PER_NODE + model.spc[:, 1])
     else:
         constrained = np.zeros(0, dtype=np.int64)
-    unstiffened = np.setdiff1d(np.setdiff1d(unstiffened, constrained), dependent)
-    removed = np.union1d(np.union1d(unstiffened, constrained), dependent)
-    free = np.setdiff1d(np.arange(n), removed)
+    # masks over the DOFs (sorted, unique index lists come out of flatnonzero)
+    is_unstiffened = diag <= tol
+    removed = np.zeros(n, dtype=bool)
+    removed[constrained] = True
+    removed[dependent] = True
+    is_unstiffened &= ~removed
+    unstiffened = np.flatnonzero(is_unstiffened)
+    removed |= is_unstiffened
+    free = np.flatnonzero(~removed)
     mdiag = M.diagonal()
     dofmap = DofMap(model.node_ids.copy(), free, constrained, unstiffened, mdiag[unstiffened], dependent)
     Kf = principal_submatrix(K, free)
@@ -369,7 +551,9 @@ def _transformation(model: Model, parts: list[_Rows]) -> tuple[sp.csr_matrix | N
     rows = [r for p in parts for r in p[0]]
     cols = [c for p in parts for c in p[1]]
     vals = [v for p in parts for v in p[2]]
-    keep = np.setdiff1d(np.arange(n), dep)
+    is_dep = np.zeros(n, dtype=bool)
+    is_dep[dep] = True
+    keep = np.flatnonzero(~is_dep)
     rows.append(keep)
     cols.append(keep)
     vals.append(np.ones(len(keep)))
