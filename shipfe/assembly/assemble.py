@@ -518,17 +518,6 @@ def assemble_system(model: Model, lumped: bool = False, validate: bool = True) -
     return AssembledSystem(Kf, Mf, K, M, dofmap, T)
 
 
-def rigid_link_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.ndarray]:
-    """u = T q for the rigid links of the model (RBE2): the dependent DOFs of a slave s follow
-    its master m as a rigid body, u_s = u_m + theta_m x r with r = x_s - x_m, theta_s = theta_m.
-
-    Returns (T, dependent DOFs), or (None, empty) without links.  Columns of T at dependent
-    DOFs are zero (no link chains: ``Model.validate`` refuses them), so T^T K T has zero rows
-    and columns there and the DOFs are removed like constrained ones.
-    """
-    return _transformation(model, [_rigid_link_rows(model)])
-
-
 def constraint_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.ndarray]:
     """u = T q for the rigid links and the linear constraints (``Model.equations``) together.
 
@@ -563,7 +552,9 @@ def _transformation(model: Model, parts: list[_Rows]) -> tuple[sp.csr_matrix | N
 
 
 def _rigid_link_rows(model: Model) -> _Rows:
-    """Entries (rows, columns, values) of T on the rigid links' dependent DOFs, and those DOFs."""
+    """Entries (rows, columns, values) of T on the rigid links' dependent DOFs (RBE2), and those
+    DOFs: a slave s follows its master m as a rigid body, u_s = u_m + theta_m x (x_s - x_m),
+    theta_s = theta_m, for its flagged components."""
     rl = model.rigid_links
     if len(rl) == 0:
         return [], [], [], np.zeros(0, dtype=np.int64)

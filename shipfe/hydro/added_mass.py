@@ -179,10 +179,9 @@ def _univalent(c: np.ndarray, tol: float = 0.05) -> bool:
 def _lewis_or_nearest(B: float, T: float, sigma: float) -> tuple[float, np.ndarray]:
     """Lewis form of (B, T, sigma); where none exists (too full or too fine for B/T) the
     nearest valid fullness towards pi/4 is used."""
-    for s2 in np.r_[sigma, np.linspace(sigma, np.pi / 4, 25)[1:]]:
-        ls = sec.lewis_coefficients(B, T, s2, check=False)
-        if np.isfinite(ls.a):
-            return float(ls.a), np.array([float(ls.a1), float(ls.a3)])
+    ls = sec.lewis_coefficients(B, T, float(sec.nearest_lewis_sigma(B, T, sigma)), check=False)
+    if np.isfinite(ls.a):
+        return float(ls.a), np.array([float(ls.a1), float(ls.a3)])
     return 0.5 * (B / 2 + T), np.array([(B / 2 - T) / (B / 2 + T), 0.0])
 
 

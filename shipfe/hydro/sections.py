@@ -31,7 +31,7 @@ __all__ = [
     "LewisSection", "lewis_coefficients", "lewis_added_mass", "lewis_contour",
     "conformal_contour", "conformal_added_mass", "ConformalFit", "fit_conformal",
     "added_mass_coefficient", "j_factor_townsin", "j_factor_lewis", "J_LEWIS_TABLE",
-    "section_area_coefficient",
+    "section_area_coefficient", "nearest_lewis_sigma",
 ]
 
 
@@ -84,6 +84,26 @@ def lewis_coefficients(B, T, sigma, *, check: bool = True) -> LewisSection:
             "complex for this fullness; give offsets and use the conformal fit instead")
     nan = np.where(invalid, np.nan, 1.0)
     return LewisSection(a * nan, a1 * nan, a3 * nan)
+
+
+def nearest_lewis_sigma(B, T, sigma, steps: int = 25) -> np.ndarray:
+    """The area coefficient closest to ``sigma`` on the way to pi/4 (the semicircle's, always
+    valid) that has a Lewis form for (B, T): ``sigma`` itself where it has one; a section too
+    full or too fine for its B/T is moved along ``steps`` equal steps towards pi/4.  Element-
+    wise; dry sections (B or T <= 0) are returned unchanged."""
+    B, T, sigma = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (B, T, sigma)))
+    wet = (B > 0) & (T > 0)
+    out = sigma.copy()
+    todo = wet.copy()
+    for k in range(steps):
+        if not todo.any():
+            break
+        s_k = sigma + (np.pi / 4 - sigma) * (k / (steps - 1))
+        ok = todo & np.isfinite(lewis_coefficients(np.where(todo, B, 1.0), np.where(todo, T, 1.0),
+                                                   np.where(todo, s_k, np.pi / 4), check=False).a)
+        out[ok] = s_k[ok]
+        todo &= ~ok
+    return out
 
 
 def _lewis_valid(a1, a3) -> np.ndarray:

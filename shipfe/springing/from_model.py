@@ -501,18 +501,16 @@ def hull_stations(model: Model, x_stations: np.ndarray, waterline, *, hull_set: 
     return B, T, S
 
 
-def _lewis_valid_sigma(B, T, sigma):
-    """Nearest Lewis-valid area coefficient (towards pi/4) for each wet station."""
-    from ..hydro.sections import lewis_coefficients
+def _wet_sections(B, T, S):
+    """(B, T, sigma) of the stations with an immersed area S: zeros where dry, sigma = S/(B T)
+    moved to the nearest Lewis-valid value (:func:`shipfe.hydro.sections.nearest_lewis_sigma`)."""
+    from ..hydro.sections import nearest_lewis_sigma
 
-    out = sigma.copy()
-    wet = (B > 0) & (T > 0)
-    for i in np.flatnonzero(wet):
-        for s2 in np.r_[sigma[i], np.linspace(sigma[i], np.pi / 4, 41)[1:]]:
-            if np.isfinite(lewis_coefficients(B[i], T[i], s2, check=False).a):
-                out[i] = s2
-                break
-    return out
+    wet = (B > 0) & (T > 0) & (S > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sigma = np.where(wet, np.clip(S / np.where(wet, B * T, 1.0), 1e-3, 1.0), 0.0)
+    B, T = np.where(wet, B, 0.0), np.where(wet, T, 0.0)
+    return B, T, sigma, nearest_lewis_sigma(B, T, sigma)
 
 
 # ----- the beam -------------------------------------------------------------------------------
@@ -551,11 +549,7 @@ def stations_from_model(model: Model, x_stations=40, *, waterline=None, breadth=
             B = np.asarray(breadth(x) if callable(breadth) else breadth, dtype=float).ravel()
             if B.size != x.size:
                 raise ModelError(f"beam extraction: {B.size} breadths for {x.size} stations")
-        wet = (B > 0) & (T > 0) & (S > 0)
-        B, T = np.where(wet, B, 0.0), np.where(wet, T, 0.0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            sigma = np.where(wet, np.clip(S / np.where(wet, B * T, 1.0), 1e-3, 1.0), 0.0)
-        s2 = _lewis_valid_sigma(B, T, sigma)
+        B, T, sigma, s2 = _wet_sections(B, T, S)
         moved = np.abs(s2 - sigma) > 1e-12
         if np.any(moved):
             msg = (f"{int(moved.sum())} station(s) have no Lewis form for their area coefficient; moved towards "
@@ -605,11 +599,7 @@ def stations_from_case(case, x_stations=40, *, exclude_sets=None, shear: str = "
         S = np.interp(x, secs.x, secs.sigma * secs.breadth * secs.draught, left=0.0, right=0.0)
         T = np.interp(x, secs.x, secs.draught, left=0.0, right=0.0)
         B = t.B if np.any(t.B > 0) else np.interp(x, secs.x, secs.breadth, left=0.0, right=0.0)
-        wet = (S > 0) & (T > 0) & (B > 0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            sigma = np.where(wet, np.clip(S / np.where(wet, B * T, 1.0), 1e-3, 1.0), 0.0)
-        B, T = np.where(wet, B, 0.0), np.where(wet, T, 0.0)
-        sigma = _lewis_valid_sigma(B, T, sigma)
+        B, T, _, sigma = _wet_sections(B, T, S)
         ext.table = StationTable(x=x, mass=t.mass, rotary_inertia=t.rotary_inertia, EI=t.EI, kGA=t.kGA, B=B, T=T,
                                  area_coefficient=sigma, Z_deck=t.Z_deck, Z_keel=t.Z_keel, source=t.source)
         ext.notes.append("T and area coefficient from the sections of the case's added mass")

@@ -132,3 +132,24 @@ def test_conformal_fit_of_a_lewis_contour_returns_its_coefficients():
     fit = fit_conformal(y, z, n_terms=2)
     np.testing.assert_allclose(fit.coefficients, [float(ls.a1), float(ls.a3)], atol=1e-7)
     assert fit.a == pytest.approx(float(ls.a), rel=1e-7)
+
+
+def test_nearest_lewis_sigma_keeps_valid_and_moves_invalid_sections():
+    """A Lewis-valid (B, T, sigma) is returned unchanged; a section too fine for its B/T (B/T = 4,
+    sigma = 0.3: no Lewis form, the map loops) moves towards pi/4 to the first valid step, and
+    the step before it is invalid, so the move is the smallest the step grid allows; dry
+    stations are left alone."""
+    import numpy as np
+
+    from shipfe.hydro.sections import lewis_coefficients, nearest_lewis_sigma
+
+    B = np.array([4.0, 4.0, 0.0])
+    T = np.array([1.0, 1.0, 0.0])
+    sigma = np.array([0.8, 0.3, 0.0])
+    assert not np.isfinite(lewis_coefficients(4.0, 1.0, 0.3, check=False).a)
+    out = nearest_lewis_sigma(B, T, sigma, steps=25)
+    assert out[0] == 0.8 and out[2] == 0.0
+    assert 0.3 < out[1] <= np.pi / 4
+    assert np.isfinite(lewis_coefficients(4.0, 1.0, out[1], check=False).a)
+    before = out[1] - (np.pi / 4 - 0.3) / 24
+    assert not np.isfinite(lewis_coefficients(4.0, 1.0, before, check=False).a)
