@@ -155,9 +155,9 @@ def table(rows: list[dict], modes: list[int]) -> str:
 
 
 def available_backends() -> list[str]:
-    from shipfe.solvers.factorization import BACKENDS, pardiso_available
+    from shipfe.solvers.factorization import available_backends as installed
 
-    return [b for b in BACKENDS if b != "pardiso" or pardiso_available()]
+    return installed()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -199,6 +199,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"~{target:,} DOF {backend}: " + ", ".join(
                 f"{k}={fmt(v, 2)}" for k, v in row.items() if k.endswith("_s") or k in ("dofs", "error", "peak_rss_gib")),
                 flush=True)
+            for n in modes:
+                stages = row.get(f"modes{n}_timings")
+                if stages:
+                    lanczos = "block Lanczos" if "lanczos_block" in stages else "ARPACK"
+                    print(f"    {n} modes ({lanczos}): " + ", ".join(f"{k}={fmt(float(v), 2)}"
+                                                               for k, v in stages.items()), flush=True)
     print()
     print(table(rows, modes))
     print(f"\nload average at end {os.getloadavg()[0]:.1f}")

@@ -15,6 +15,7 @@ interval), equals the number of modes found there.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -25,7 +26,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import SolverError
-from .factorization import count_below, default_backend, factorize, shifted_matrix
+from .factorization import count_below, default_backend, factorize, shifted_matrix, single_threaded_blas
 
 #: default shift below zero, as a frequency: sigma = -(2 pi f)^2
 DEFAULT_SHIFT_HZ: float = 0.1
@@ -100,18 +101,25 @@ def _dense_modes(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> tuple[np.ndarr
 
 
 def _certify(K, M, lam, X, sigma) -> tuple[np.ndarray, np.ndarray, float]:
-    gm = np.einsum("ij,ij->j", X, M @ X)
+    """Mass-normalise the modes, and give each its relative residual and the set its largest
+    off-diagonal of Phi^T M Phi.  Works on row-major copies (sparse times many vectors is ~3x
+    faster that way) and in place, so that at most three n x m arrays are alive."""
+    X = np.array(X, order="C", dtype=float)
+    MX = M @ X
+    gm = np.einsum("ij,ij->j", X, MX)
     if np.any(gm <= 0):
         raise SolverError("a computed mode has zero or negative generalized mass (M is not positive "
                           "semi-definite on it)")
-    X = X / np.sqrt(gm)
-    KX = K @ X
-    MX = M @ X
-    res = np.linalg.norm(KX - MX * lam, axis=0)
-    denom = np.maximum(np.linalg.norm(KX, axis=0), abs(sigma) * np.linalg.norm(MX, axis=0))
-    residuals = res / np.where(denom > 0, denom, 1.0)
+    s = 1.0 / np.sqrt(gm)
+    X *= s
+    MX *= s
     G = X.T @ MX
     off = G - np.diag(np.diag(G))
+    KX = K @ X
+    denom = np.maximum(np.linalg.norm(KX, axis=0), abs(sigma) * np.linalg.norm(MX, axis=0))
+    MX *= lam
+    KX -= MX
+    residuals = np.linalg.norm(KX, axis=0) / np.where(denom > 0, denom, 1.0)
     return X, residuals, float(np.max(np.abs(off), initial=0.0))
 
 
@@ -130,110 +138,168 @@ def _sturm_bound(lam_all: np.ndarray, n_keep: int, complete: bool = False) -> tu
 
 
 #: convergence of a Ritz pair of the shift-inverted operator: ||OP x - theta x||_M <= tol |theta|
-BLOCK_LANCZOS_TOL: float = 1e-11
+BLOCK_LANCZOS_TOL: float = 1e-9
+#: ``method="auto"`` uses block Lanczos from this many Lanczos vectors wanted (n_modes plus
+#: the guard modes) and ARPACK below; see benchmarks/README.md for the measurements
+BLOCK_FROM_MODES: int = 60
 
 
-def _project_out(W: np.ndarray, M: sp.spmatrix, V: np.ndarray | None) -> np.ndarray:
-    """Block classical Gram-Schmidt of W against the M-orthonormal V, applied twice ("twice
-    is enough": Giraud, Langou & Rozloznik 2005), in place; returns the coefficients h with
-    W_in = V h + W_out."""
-    h = np.zeros((0 if V is None else V.shape[1], W.shape[1]))
-    if V is None or V.shape[1] == 0:
-        return h
-    for _ in range(2):
-        c = V.T @ (M @ W)
-        W -= V @ c
-        h += c
-    return h
+def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
+                      spare: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M-orthonormalise the columns of W within the block, given MW = M W: SVQB (Stathopoulos &
+    Wu 2002, the eigen-decomposition of the Gram matrix), a second time where the first Gram
+    matrix was ill-conditioned, so that the result is orthonormal to round-off.  Directions
+    whose length fell below 1e-12 of their length before projection (``scale``) are dropped
+    (deflation).  ``spare``: two arrays shaped like W to write into (they and W, MW are
+    overwritten), which saves fresh allocations in the Lanczos loop.
 
-
-def _m_orthonormalize(W: np.ndarray, M: sp.spmatrix, V: np.ndarray | None,
-                      rng: np.random.Generator, op) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M-orthonormalise the block W against the M-orthonormal basis V and within itself
-    (Gram-Schmidt with reorthogonalisation, then the eigen-decomposition of the Gram matrix:
-    SVQB, Stathopoulos & Wu 2002).
-
-    Returns (Q, h, B) with W = V h + Q B (to round-off); directions W has lost (numerical
-    rank deficiency) are refilled with M-orthonormal OP(random) vectors and zero rows in B,
-    so Q keeps W's width.
+    Returns (Q, MQ, B) with W = Q B to round-off, Q^T M Q = I.
     """
-    p = W.shape[1]
-    W = np.array(W, order="F", dtype=float)
-    scale = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, M @ W), 0.0)).max(initial=0.0)
-    h = _project_out(W, M, V)
-    G = W.T @ (M @ W)
-    s, U = np.linalg.eigh(0.5 * (G + G.T))
-    keep = s > (1e-12 * scale) ** 2 + 1e-300
-    Q = W @ (U[:, keep] / np.sqrt(s[keep]))
-    B = np.sqrt(s[keep])[:, None] * U[:, keep].T
-    # a column that lost most of its length carries the projection's round-off: clean it once more
-    if Q.shape[1] and np.sqrt(s[keep].min()) < 1e-6 * scale:
-        _project_out(Q, M, V)
-        G = Q.T @ (M @ Q)
-        s2, U2 = np.linalg.eigh(0.5 * (G + G.T))
-        Q = Q @ (U2 / np.sqrt(np.maximum(s2, 1e-300)))
-        B = (np.sqrt(np.maximum(s2, 0.0))[:, None] * U2.T) @ B
-    missing = p - Q.shape[1]
-    if missing:
-        extra = op(rng.standard_normal((W.shape[0], missing)))
-        base = Q if V is None else np.hstack([V, Q])
-        E, _, _ = _m_orthonormalize(extra, M, base, rng, op)
-        Q = np.hstack([Q, E])
-        B = np.vstack([B, np.zeros((missing, p))])
-    return np.asfortranarray(Q), h, B
+    tiny = 1e-12 * max(float(np.max(scale, initial=0.0)), 1e-300)
+    Q, MQ = W, MW
+    targets = [spare, (W, MW)] if spare is not None else [None, None]
+    B = np.eye(W.shape[1])
+    for sweep in range(2):
+        G = Q.T @ MQ
+        s, U = np.linalg.eigh(0.5 * (G + G.T))
+        keep = s > tiny ** 2
+        R = U[:, keep] / np.sqrt(s[keep])
+        out = targets[sweep]
+        if out is not None and R.shape[1] == W.shape[1]:
+            Q, MQ = np.matmul(Q, R, out=out[0]), np.matmul(MQ, R, out=out[1])
+        else:
+            Q, MQ = Q @ R, MQ @ R
+        B = (np.sqrt(s[keep])[:, None] * U[:, keep].T) @ B
+        if not keep.any() or s[keep].min() > 1e-4 * s.max():
+            break  # well conditioned: one pass leaves Q orthonormal to about eps * cond(G)
+        tiny = 1e-8  # second pass: the first has normalised the kept directions
+    return Q, MQ, B
 
 
-def block_lanczos(op, M: sp.spmatrix, k: int, block: int | None = None, max_basis: int | None = None,
-                  tol: float = BLOCK_LANCZOS_TOL, max_steps: int = 400, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def _times_basis(VmT: np.ndarray, C: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """V C for a tall basis V (given as the view V^T) and a small C, computed as (C^T V^T)^T:
+    OpenBLAS runs that shape 2-3x faster than the tall-times-small product (measured in
+    benchmarks/README.md).  The result is a transposed (column-major) view."""
+    return np.matmul(np.ascontiguousarray(C.T), VmT, out=out).T
+
+
+def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_basis: int | None = None,
+                  tol: float = BLOCK_LANCZOS_TOL, seed: int = 0, max_restarts: int = 50,
+                  stats: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The k algebraically largest eigenpairs (theta, X) of OP = (K - sigma M)^-1 M, which is
-    self-adjoint in the M inner product: block Lanczos with full M-reorthogonalisation and
-    thick restart (Grimes, Lewis & Simon 1994, the shifted block Lanczos of MSC/NX Nastran;
-    restart after Wu & Simon 2000).
+    self-adjoint in the M inner product: block Lanczos with full M-reorthogonalisation (the
+    shifted block Lanczos of Grimes, Lewis & Simon 1994).
 
-    ``op(B)`` applies OP to an (n, p) block: one multi-right-hand-side solve, which reads the
-    factors once for all p vectors, so a block step costs little more than a single
-    solve.  The projected matrix is accumulated from the Gram-Schmidt coefficients
-    T = V^T M OP V; a Ritz pair (theta, V y) has residual ||OP x - theta x||_M = ||B y_last||
-    with B the coupling of the next block.  X is M-orthonormal.
+    ``solve(B, out=None)`` applies (K - sigma M)^-1 to an (n, p) column-major block: one
+    multi-right-hand-side solve, which reads the factors once for all p vectors.  The
+    reorthogonalisation is block classical Gram-Schmidt done twice ("twice is enough", Giraud
+    et al. 2005): matrix-matrix products instead of ARPACK's one vector at a time.  The
+    projected matrix T = V^T M OP V is accumulated from the Gram-Schmidt coefficients; a Ritz
+    pair (theta, V y) has the residual ||OP x - theta x||_M = ||B y_last||, B the coupling to
+    the next block.  The basis grows to ``max_basis`` vectors and is then thick-restarted
+    from its best Ritz vectors (Wu & Simon 2000); the Ritz vectors returned are M-orthonormal.
+    The per-step n x p arrays are allocated once: on the machines measured, first-touch page
+    faults on fresh large arrays cost several times the arithmetic.
     """
     n = M.shape[0]
-    p = block or int(min(24, max(6, math.ceil(k / 5))))
-    m_max = max_basis or int(max(2 * k + 2 * p, k + 6 * p))
+    p = block or int(min(16, max(6, math.ceil(k / 6))))
+    m_max = max_basis or int(max(4 * k + 2 * p, k + 12 * p))
     m_max = min(m_max, n - p)
     if k + p > m_max:
         raise SolverError(f"block Lanczos: {k} modes need more than the {n} DOFs allow; use the dense solver")
     rng = np.random.default_rng(seed)
-    V = np.empty((n, m_max + p), order="F")
+    V = np.empty((n, m_max + p))            # C order: the basis is read by rows in the products
     T = np.zeros((m_max + p, m_max + p))
-    Q, _, _ = _m_orthonormalize(op(rng.standard_normal((n, p))), M, None, rng, op)
-    V[:, :p] = Q
-    cur, m = 0, p
-    for _ in range(max_steps):
-        W = op(V[:, cur:m])
-        Q, h, B = _m_orthonormalize(W, M, V[:, :m], rng, op)
+    rhs = np.empty((n, p), order="F")       # the next solve's right-hand sides, M Q
+    sol = np.empty((n, p), order="F")
+    W = np.empty((n, p))
+    spare = (np.empty((n, p)), np.empty((n, p)))
+    prodT = np.empty((p, n))
+    n_solves = restarts = 0
+
+    def start_block(width: int, m: int) -> tuple[np.ndarray, np.ndarray]:
+        """Fresh M-orthonormal directions OP(random), orthogonal to V[:, :m]."""
+        nonlocal n_solves
+        Wr = np.ascontiguousarray(solve(np.asfortranarray(M @ rng.standard_normal((n, width)))))
+        n_solves += 1
+        Q, MQ, _, _ = _extend(Wr, m, spare=None)
+        return np.array(Q), np.array(MQ)
+
+    def _extend(W: np.ndarray, m: int, spare=None):
+        """Project W off V[:, :m] (block classical Gram-Schmidt, twice) and orthonormalise it:
+        (Q, MQ, h, B) with W = V h + Q B.  The second pass is needed every step: a single
+        pass leaves the round-off along the converged Ritz vectors, which the operator then
+        amplifies from step to step (Paige's loss of orthogonality)."""
+        q = W.shape[1]
+        MW = M @ W
+        scale = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, MW), 0.0))
+        h = np.zeros((m, q))
+        if m:
+            VmT = V[:, :m].T
+            for _ in range(2):
+                c = VmT @ MW
+                W -= _times_basis(VmT, c, out=prodT[:q])
+                h += c
+                MW = M @ W
+        Q, MQ, B = _m_orthonormalize(W, MW, scale, spare=spare if q == p else None)
+        return Q, MQ, h, B
+
+    Q, MQ = start_block(p, 0)
+    q = Q.shape[1]
+    V[:, :q] = Q
+    rhs[:, :q] = MQ
+    cur, m = 0, q
+    while True:
+        x = solve(rhs[:, :q], out=sol[:, :q])
+        n_solves += 1
+        Wq = W[:, :q] if q == p else np.empty((n, q))
+        Wq[...] = x
+        Q, MQ, h, B = _extend(Wq, m, spare=spare)
         T[:m, cur:m] = h
         Tm = np.triu(T[:m, :m])
         Tm = Tm + np.triu(Tm, 1).T
         theta, Y = np.linalg.eigh(Tm)
         theta, Y = theta[::-1], Y[:, ::-1]
-        res = np.linalg.norm(B @ Y[cur:m, :], axis=0)
         top = min(k, m)
-        if m >= k and np.all(res[:top] <= tol * np.abs(theta[:top])):
-            X = V[:, :m] @ Y[:, :k]
-            return theta[:k], X
+        res = np.linalg.norm(B @ Y[cur:m, :top], axis=0) if B.shape[0] else np.zeros(top)
+        if m >= k and np.all(res <= tol * np.abs(theta[:top])):
+            if stats is not None:
+                stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts)
+            del W, spare, prodT, rhs, sol
+            return theta[:k], _times_basis(V[:, :m].T, Y[:, :k])
         q = Q.shape[1]
-        if m + q > m_max:
-            # thick restart: keep the best Ritz vectors, continue from the new block
+        if m + p > m_max:
+            # thick restart (Wu & Simon 2000): keep the best Ritz vectors, whose couplings to the
+            # new block the next step's Gram-Schmidt coefficients supply
+            restarts += 1
+            if restarts > max_restarts:
+                raise SolverError(f"block Lanczos did not converge {k} modes in {max_restarts} restarts of a "
+                                  f"{m_max}-vector basis; {int(np.sum(res <= tol * np.abs(theta[:top])))} converged")
             keep = int(min(m, max(k + p, (m_max + k) // 2)))
-            X = V[:, :m] @ Y[:, :keep]
-            V[:, :keep] = X
-            del X
+            V[:, :keep] = _times_basis(V[:, :m].T, Y[:, :keep])
             T[:] = 0.0
             T[:keep, :keep] = np.diag(theta[:keep])
             m = keep
         V[:, m:m + q] = Q
+        rhs[:, :q] = MQ
+        if q < max(1, p // 2):
+            # the block lost rank (an invariant subspace was found): top it up with new directions,
+            # which the recurrence has not reached, so their coupling rows in T start at zero
+            Qe, MQe = start_block(p - q, m + q)
+            V[:, m + q:m + q + Qe.shape[1]] = Qe
+            rhs[:, q:q + Qe.shape[1]] = MQe
+            q += Qe.shape[1]
         cur, m = m, m + q
-    raise SolverError(f"block Lanczos did not converge {k} modes in {max_steps} block steps")
+
+
+def _rayleigh_ritz(K: sp.spmatrix, M: sp.spmatrix, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rayleigh-Ritz of the pencil (K, M) on span(X): the eigenpairs of X^T K X z = lambda X^T M X z,
+    whose vectors X z are M-orthonormal to round-off whatever orthogonality X had lost."""
+    X = np.ascontiguousarray(X)
+    A = X.T @ (K @ X)
+    Bm = X.T @ (M @ X)
+    lam, Z = sla.eigh(0.5 * (A + A.T), 0.5 * (Bm + Bm.T))
+    return lam, X @ Z
 
 
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
@@ -243,8 +309,10 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
     """Lowest ``n_modes`` modes, or all modes with f1 <= f < f2 for ``f_range=(f1, f2)`` Hz.
 
     ``method``: ``"arpack"`` (scipy's ARPACK, one vector per solve) or ``"block"`` (block
-    Lanczos, multi-right-hand-side solves); ``"auto"`` is ARPACK, which needed fewer
-    solves than block Lanczos on the shell benchmarks (see benchmarks/README.md).
+    Lanczos: multi-right-hand-side solves and matrix-matrix reorthogonalisation); ``"auto"``
+    takes block Lanczos from ``BLOCK_FROM_MODES`` Lanczos vectors wanted, where ARPACK's
+    vector-at-a-time reorthogonalisation dominates, and ARPACK below, where it needs fewer
+    solves (measurements in benchmarks/README.md).
     """
     if method not in ("auto", "block", "arpack"):
         raise SolverError(f"unknown eigen method {method!r}; choose from auto, block, arpack")
@@ -295,15 +363,22 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None))
         timings["factorization_s"] = time.perf_counter() - t1
         k = min(n_want + extra, n - 2)
-        use_block = method == "block"
+        use_block = method == "block" or (method == "auto" and k >= BLOCK_FROM_MODES)
         if use_block:
-            theta, X = block_lanczos(lambda B: fac.solve(M @ B), M, k)
-            lam = sigma + 1.0 / theta
+            # block Lanczos converges every vector it is asked for, so it gets fewer guard
+            # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
+            k = min(n_want + max(4, n_want // 25), n - 2)
+            stats: dict = {}
+            theta, X = block_lanczos(fac.solve, M, k, stats=stats)
+            fac.free()                               # before the Rayleigh-Ritz: less peak memory
+            lam, X = _rayleigh_ritz(K, M, X)
+            timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
             op = spla.LinearOperator((n, n), matvec=fac.solve, matmat=fac.solve, dtype=float)
             which = "LM" if lower is None else "LA"
             try:
-                lam, X = spla.eigsh(K, k=k, M=M, sigma=sigma, which=which, OPinv=op, ncv=ncv)
+                with single_threaded_blas() if fac.backend == "pardiso" else contextlib.nullcontext():
+                    lam, X = spla.eigsh(K, k=k, M=M, sigma=sigma, which=which, OPinv=op, ncv=ncv)
             except spla.ArpackNoConvergence as err:
                 raise SolverError(f"Lanczos did not converge for {k} modes ({len(err.eigenvalues)} converged); "
                                   "try fewer modes or a range") from None

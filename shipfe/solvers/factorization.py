@@ -6,15 +6,19 @@ Backends:
 * ``pardiso``: Intel MKL PARDISO (through the ``mkl`` wheel; the library is located with
   pypardiso's finder).  Multi-threaded supernodal LDL^T / Cholesky with METIS ordering;
   the fastest here by an order of magnitude.  Inertia from iparm(22)/iparm(23).
+* ``mumps``: sequential MUMPS (the system's ``libmumps-seq``, through a small C shim built on
+  first use; see :mod:`shipfe.solvers.mumps`).  LDL^T with SCOTCH/AMD ordering; inertia
+  from INFOG(12).
 * ``superlu``: scipy's SuperLU in symmetric mode (diagonal pivoting, COLAMD/MMD on
   A + A^T), available everywhere.  With no off-diagonal pivoting, P A P^T = L U and
   diag(U) are the pivots of an LDL^T factorization, so Sylvester's law of inertia gives
   the count of negative eigenvalues from the signs of diag(U).
 
-``factorize(A, backend="auto")`` picks PARDISO where it loads, else SuperLU.
+``factorize(A, backend="auto")`` picks the first installed of PARDISO, MUMPS, SuperLU.
 """
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import warnings
 from dataclasses import dataclass
@@ -25,7 +29,8 @@ import scipy.sparse.linalg as spla
 
 from ..errors import ShipfeWarning, SolverError
 
-BACKENDS = ("pardiso", "superlu")
+#: in order of preference: the fastest measured first (benchmarks/README.md)
+BACKENDS = ("pardiso", "mumps", "superlu")
 
 
 @dataclass
@@ -40,7 +45,8 @@ class Factorization:
 
     backend: str = ""
 
-    def solve(self, b: np.ndarray) -> np.ndarray:  # pragma: no cover - interface
+    def solve(self, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:  # pragma: no cover
+        """A^-1 b; ``out``: an array shaped like b that a backend may write the result into."""
         raise NotImplementedError
 
     def inertia(self) -> Inertia | None:  # pragma: no cover - interface
@@ -62,7 +68,7 @@ class SuperLUFactorization(Factorization):
             raise SolverError(f"SuperLU could not factor the {A.shape[0]}-DOF matrix ({err}); "
                               "the model may have a mechanism or an unconstrained DOF") from None
 
-    def solve(self, b: np.ndarray) -> np.ndarray:
+    def solve(self, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         return self._lu.solve(np.asarray(b, dtype=float))
 
     def inertia(self) -> Inertia | None:
@@ -153,10 +159,15 @@ class PardisoHandle:
         self._perm = np.zeros(self.n, dtype=np.int32)
         self.error = 0
 
-    def call(self, phase: int, b: np.ndarray | None = None, allow: tuple[int, ...] = ()) -> np.ndarray:
-        """Run one PARDISO phase (11 analysis, 12/22 factorization, 33 solve, -1 release)."""
+    def call(self, phase: int, b: np.ndarray | None = None, allow: tuple[int, ...] = (),
+             out: np.ndarray | None = None) -> np.ndarray:
+        """Run one PARDISO phase (11 analysis, 12/22 factorization, 33 solve, -1 release).
+        ``out``: a column-major array shaped like b for the solution (else a new one)."""
         b = np.zeros((self.n, 1), dtype=self.dtype) if b is None else np.asfortranarray(b, dtype=self.dtype)
-        x = np.zeros_like(b, order="F")
+        if out is not None and out.shape == b.shape and out.dtype == self.dtype and out.flags.f_contiguous:
+            x = out
+        else:
+            x = np.zeros_like(b, order="F")
         err = ctypes.c_int32(0)
         i32 = ctypes.POINTER(ctypes.c_int32)
         vp = ctypes.c_void_p
@@ -195,7 +206,8 @@ class PardisoFactorization(Factorization):
 
     backend = "pardiso"
 
-    def __init__(self, A: sp.spmatrix, positive_definite: bool = False) -> None:
+    def __init__(self, A: sp.spmatrix, positive_definite: bool = False,
+                 iparm: dict[int, int] | None = None) -> None:
         U = upper_triangle(A)
         # PARDISO needs every diagonal entry present in the structure
         missing = np.flatnonzero(U.diagonal() == 0)
@@ -204,13 +216,13 @@ class PardisoFactorization(Factorization):
             U.sort_indices()
         self.n = U.shape[0]
         self.mtype = 2 if positive_definite else -2
-        self._h = PardisoHandle(U.indptr, U.indices, U.data, self.mtype)
+        self._h = PardisoHandle(U.indptr, U.indices, U.data, self.mtype, iparm)
         self._h.call(12, allow=(-4,) if self.mtype == 2 else ())
         if self.mtype == 2 and self._h.error == -4:
             raise SolverError("matrix is not positive definite")
 
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        x = self._h.call(33, b)
+    def solve(self, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        x = self._h.call(33, b, out=out)
         return x[:, 0] if np.ndim(b) == 1 and x.ndim == 2 else x
 
     def inertia(self) -> Inertia | None:
@@ -227,16 +239,58 @@ class PardisoFactorization(Factorization):
         self._h.free()
 
 
+def single_threaded_blas():
+    """A context in which numpy's BLAS (OpenBLAS) runs on one thread, where threadpoolctl is
+    installed.  Between the PARDISO solves of a single-vector Lanczos, OpenBLAS threads left
+    spinning after ARPACK's matrix-vector products compete with MKL's solve threads for the
+    cores; on two cores this made each solve about 2x slower (benchmarks/README.md).  The
+    vector-at-a-time BLAS work there is bound by memory bandwidth, so one thread loses little."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def mumps_available() -> bool:
+    from .mumps import mumps_available as available
+
+    return available()
+
+
+def available_backends() -> list[str]:
+    """The installed backends, fastest first."""
+    return [b for b in BACKENDS if (b != "pardiso" or pardiso_available()) and (b != "mumps" or mumps_available())]
+
+
 def default_backend() -> str:
-    return "pardiso" if pardiso_available() else "superlu"
+    for backend in BACKENDS[:-1]:
+        if (pardiso_available() if backend == "pardiso" else mumps_available()):
+            return backend
+    return BACKENDS[-1]
 
 
-def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = False) -> Factorization:
-    """Factor symmetric A with the chosen backend (``auto``: the fastest one installed)."""
+#: PARDISO orderings (iparm(2)): nested dissection (METIS, parallel) gives the factors whose
+#: triangular solves run fastest on two threads, so it is used for factors that are solved with;
+#: minimum degree (AMD) gives less fill and about half the factorization time on shell models,
+#: so it is used where only the inertia is wanted (measurements in benchmarks/README.md)
+ORDERING_FOR_SOLVES = 3
+ORDERING_FOR_INERTIA = 0
+
+
+def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = False,
+              for_inertia_only: bool = False) -> Factorization:
+    """Factor symmetric A with the chosen backend (``auto``: the fastest one installed).
+    ``for_inertia_only``: the factors will not be solved with, only counted (Sturm check)."""
     if backend == "auto":
         backend = default_backend()
     if backend == "pardiso":
-        return PardisoFactorization(A, positive_definite=positive_definite)
+        ordering = ORDERING_FOR_INERTIA if for_inertia_only else ORDERING_FOR_SOLVES
+        return PardisoFactorization(A, positive_definite=positive_definite, iparm={1: ordering})
+    if backend == "mumps":
+        from .mumps import MumpsFactorization
+
+        return MumpsFactorization(A, positive_definite=positive_definite)
     if backend == "superlu":
         return SuperLUFactorization(A)
     raise SolverError(f"unknown factorization backend {backend!r}; choose from auto, {', '.join(BACKENDS)}")
@@ -255,7 +309,7 @@ def count_below(K: sp.spmatrix, M: sp.spmatrix, lam: float, backend: str = "auto
     """Number of eigenvalues of K x = lambda M x below ``lam``: the negative pivots of K - lam M
     (Sylvester's law of inertia; the Sturm-sequence property)."""
     A = shifted_matrix(K, M, lam)
-    f = factorize(A, backend=backend)
+    f = factorize(A, backend=backend, for_inertia_only=True)
     inertia = f.inertia()
     if inertia is None and f.backend != "superlu":
         f = factorize(A, backend="superlu")

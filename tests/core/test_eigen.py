@@ -9,7 +9,7 @@ import scipy.sparse as sp
 from shipfe.errors import SolverError
 from shipfe.solvers import eigen as eigen_mod
 from shipfe.solvers.eigen import lambda_to_hz, solve_modes
-from shipfe.solvers.factorization import count_below, factorize, pardiso_available
+from shipfe.solvers.factorization import count_below, factorize, mumps_available, pardiso_available
 
 
 @functools.lru_cache(maxsize=4)
@@ -23,7 +23,7 @@ def pencil(n=700, seed=0):
     return K.tocsr(), M.tocsr(), lam
 
 
-BACKENDS = ["superlu"] + (["pardiso"] if pardiso_available() else [])
+BACKENDS = ["superlu"] + (["pardiso"] if pardiso_available() else []) + (["mumps"] if mumps_available() else [])
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -84,3 +84,49 @@ def test_superlu_inertia_refuses_when_pivoting_off_diagonal():
     A = sp.csc_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
     f = factorize(A, backend="superlu")
     assert f.inertia() is None
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_many_modes_take_block_lanczos(backend):
+    """From BLOCK_FROM_MODES Lanczos vectors "auto" is block Lanczos; same spectrum as the dense
+    solver, and the Rayleigh-Ritz on (K, M) leaves the modes M-orthonormal to round-off."""
+    K, M, lam = pencil()
+    r = solve_modes(K, M, n_modes=70, backend=backend)
+    assert "lanczos_block_solves" in r.timings and r.timings["lanczos_block"] >= 6
+    # converged to ||OP x - theta x|| <= 1e-9 theta: eigenvalues to about that squared; 1e-10 is safe
+    np.testing.assert_allclose(r.eigenvalues, lam[:70], rtol=1e-10)
+    assert r.sturm.status == "passed"
+    assert r.residuals.max() < 1e-8 and r.max_orthogonality_error < 1e-12
+    ra = solve_modes(K, M, n_modes=70, backend=backend, method="arpack")
+    assert "lanczos_block_solves" not in ra.timings
+    np.testing.assert_allclose(r.eigenvalues, ra.eigenvalues, rtol=1e-10)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_interval_with_many_modes_by_block_lanczos(backend):
+    """An interval of 80 modes: block Lanczos from an indefinite shift at f1."""
+    K, M, lam = pencil()
+    f = lambda_to_hz(lam)
+    f1, f2 = 0.5 * (f[20] + f[21]), 0.5 * (f[100] + f[101])
+    r = solve_modes(K, M, f_range=(f1, f2), backend=backend)
+    assert "lanczos_block_solves" in r.timings
+    np.testing.assert_allclose(r.eigenvalues, lam[21:101], rtol=1e-10)
+    assert r.sturm.status == "passed" and r.sturm.expected == 80
+
+
+def test_blas_thread_limit_is_optional(monkeypatch):
+    """Without threadpoolctl the BLAS limit is a no-op context, not an import error."""
+    import builtins
+
+    from shipfe.solvers.factorization import single_threaded_blas
+
+    real_import = builtins.__import__
+
+    def no_threadpoolctl(name, *args, **kwargs):
+        if name == "threadpoolctl":
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_threadpoolctl)
+    with single_threaded_blas():
+        assert np.dot(np.ones(3), np.ones(3)) == 3.0

@@ -78,3 +78,18 @@ def test_upper_triangle_and_shift():
     assert abs(upper_triangle(A) - sp.triu(A)).max() == 0.0
     B = sp.csr_matrix((rng.random(A.nnz), A.indices.copy(), A.indptr.copy()), shape=A.shape)
     assert abs(shifted_matrix(A, B, 2.5) - (A - 2.5 * B)).max() < 1e-15
+
+
+def test_block_lanczos_on_a_free_free_shell_girder():
+    """Six rigid-body modes and the square section's pairs of equal frequencies: block Lanczos
+    (auto for 60 modes) gives ARPACK's spectrum and a passed Sturm check."""
+    s = assemble_system(build_box_girder(BoxGirder(nx=24, ny=4, nz=4)))
+    rb = solve_modes(s.K, s.M, n_modes=60)
+    ra = solve_modes(s.K, s.M, n_modes=60, method="arpack")
+    assert "lanczos_block_solves" in rb.timings
+    assert rb.sturm.status == "passed" and ra.sturm.status == "passed"
+    # rigid modes are round-off (|lambda| ~ 1e-6 of the first elastic one): compare them absolutely
+    lam_e = ra.eigenvalues[6]
+    np.testing.assert_allclose(rb.eigenvalues[:6], ra.eigenvalues[:6], atol=1e-6 * lam_e)
+    np.testing.assert_allclose(rb.eigenvalues[6:], ra.eigenvalues[6:], rtol=1e-9)
+    assert rb.max_orthogonality_error < 1e-12
