@@ -25,6 +25,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--vtk", type=Path, metavar="OUT", help="write the mode shapes as a .vtu file")
     p.add_argument("--lumped", action="store_true", help="lumped instead of consistent mass")
     p.add_argument("--backend", choices=("auto",) + BACKENDS, default="auto", help="sparse factorization")
+    p.add_argument("--lanczos", choices=("auto", "block", "arpack"), default="auto",
+                   help="Lanczos variant: ARPACK (one vector per solve) or block Lanczos (multi-right-hand-side "
+                        "solves); auto takes block Lanczos from 60 Lanczos vectors")
     p.add_argument("--shift", type=float, default=DEFAULT_SHIFT_HZ, metavar="HZ",
                    help=f"shift below zero, sigma = -(2 pi HZ)^2 (default {DEFAULT_SHIFT_HZ})")
     p.set_defaults(run=run)
@@ -40,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
     model = read_model(args.model)
     result = modal_analysis(model, n_modes=args.n_modes, f_range=tuple(args.range) if args.range else None,
-                            lumped=args.lumped, backend=args.backend, shift_hz=args.shift)
+                            lumped=args.lumped, backend=args.backend, shift_hz=args.shift, method=args.lanczos)
     dm = result.system.dofmap
     print(f"model {args.model}: {model.n_nodes} nodes, {model.n_elements} elements, "
           f"{result.system.n_free} free DOFs")

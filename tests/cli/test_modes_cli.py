@@ -75,3 +75,20 @@ def test_refuses_to_overwrite_input(tmp_path, capsys):
     assert main(["modes", str(deck), "-n", "7", "--json", str(deck)]) == 2
     assert "refusing to overwrite" in capsys.readouterr().err
     assert deck.read_text() == DECK.read_text()
+
+
+def test_lanczos_variants_agree(run_modes, tmp_path):
+    """`--lanczos block` gives the default (ARPACK) frequencies on the user's deck."""
+    _, out = run_modes
+    rc = main(["modes", str(DECK), "-n", "10", "--lanczos", "block", "--json", str(tmp_path / "b.json")])
+    assert rc == 0
+    block = json.loads((tmp_path / "b.json").read_text())
+    arpack = json.loads((out / "m.json").read_text())
+    assert block["sturm_check"] == "passed"
+    # both converge the Ritz pairs far below 1e-9 relative.  The six rigid modes are round-off,
+    # |f| ~ 1e-5 Hz either sign, i.e. lambda ~ 4e-9 against ~1e3 rad^2/s^2 for the first elastic
+    # mode: compare them absolutely at 1e-4 Hz and the elastic ones relatively
+    fb, fa = np.array(block["frequencies_hz"]), np.array(arpack["frequencies_hz"])
+    np.testing.assert_allclose(fb[:6], fa[:6], atol=1e-4)
+    np.testing.assert_allclose(fb[6:], fa[6:], rtol=1e-8)
+    assert fa[6] > 1.0
