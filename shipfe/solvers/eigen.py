@@ -26,7 +26,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import SolverError
-from .factorization import count_below, default_backend, factorize, shifted_matrix, single_threaded_blas
+from .factorization import (SparseProduct, count_below, default_backend, factorize, shifted_matrix,
+                            single_threaded_blas)
 
 #: default shift below zero, as a frequency: sigma = -(2 pi f)^2
 DEFAULT_SHIFT_HZ: float = 0.1
@@ -102,9 +103,11 @@ def _dense_modes(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> tuple[np.ndarr
 
 def _certify(K, M, lam, X, sigma) -> tuple[np.ndarray, np.ndarray, float]:
     """Mass-normalise the modes, and give each its relative residual and the set its largest
-    off-diagonal of Phi^T M Phi.  Works on row-major copies (sparse times many vectors is ~3x
-    faster that way) and in place, so that at most three n x m arrays are alive."""
-    X = np.array(X, order="C", dtype=float)
+    off-diagonal of Phi^T M Phi.  K and M: sparse matrices or :class:`SparseProduct` s (MKL's
+    sparse BLAS, either memory order); without MKL, row-major copies (scipy's sparse times
+    many vectors is ~3x faster that way).  In place, so that at most three n x m arrays are alive."""
+    fast = isinstance(K, SparseProduct) and K._h is not None
+    X = np.array(X, order="K" if fast else "C", dtype=float)
     MX = M @ X
     gm = np.einsum("ij,ij->j", X, MX)
     if np.any(gm <= 0):
@@ -150,8 +153,8 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
     Wu 2002, the eigen-decomposition of the Gram matrix), a second time where the first Gram
     matrix was ill-conditioned, so that the result is orthonormal to round-off.  Directions
     whose length fell below 1e-12 of their length before projection (``scale``) are dropped
-    (deflation).  ``spare``: two arrays shaped like W to write into (they and W, MW are
-    overwritten), which saves fresh allocations in the Lanczos loop.
+    (deflation).  ``spare``: two column-major arrays shaped like W to write into (they and W,
+    MW are overwritten), which saves fresh allocations in the Lanczos loop.
 
     Returns (Q, MQ, B) with W = Q B to round-off, Q^T M Q = I.
     """
@@ -165,8 +168,12 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
         keep = s > tiny ** 2
         R = U[:, keep] / np.sqrt(s[keep])
         out = targets[sweep]
-        if out is not None and R.shape[1] == W.shape[1]:
-            Q, MQ = np.matmul(Q, R, out=out[0]), np.matmul(MQ, R, out=out[1])
+        if out is not None and R.shape[1] == W.shape[1] and Q.flags.f_contiguous:
+            # column-major Q R = (R^T Q^T)^T, written straight into the spare arrays
+            RT = np.ascontiguousarray(R.T)
+            np.matmul(RT, Q.T, out=out[0].T)
+            np.matmul(RT, MQ.T, out=out[1].T)
+            Q, MQ = out
         else:
             Q, MQ = Q @ R, MQ @ R
         B = (np.sqrt(s[keep])[:, None] * U[:, keep].T) @ B
@@ -179,11 +186,11 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
 def _times_basis(VmT: np.ndarray, C: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """V C for a tall basis V (given as the view V^T) and a small C, computed as (C^T V^T)^T:
     OpenBLAS runs that shape 2-3x faster than the tall-times-small product (measured in
-    benchmarks/README.md).  The result is a transposed (column-major) view."""
+    benchmarks/README.md).  The result is a column-major view."""
     return np.matmul(np.ascontiguousarray(C.T), VmT, out=out).T
 
 
-def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_basis: int | None = None,
+def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | None = None,
                   tol: float = BLOCK_LANCZOS_TOL, seed: int = 0, max_restarts: int = 50,
                   stats: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The k algebraically largest eigenpairs (theta, X) of OP = (K - sigma M)^-1 M, which is
@@ -191,15 +198,17 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
     shifted block Lanczos of Grimes, Lewis & Simon 1994).
 
     ``solve(B, out=None)`` applies (K - sigma M)^-1 to an (n, p) column-major block: one
-    multi-right-hand-side solve, which reads the factors once for all p vectors.  The
-    reorthogonalisation is block classical Gram-Schmidt done twice ("twice is enough", Giraud
-    et al. 2005): matrix-matrix products instead of ARPACK's one vector at a time.  The
+    multi-right-hand-side solve, which reads the factors once for all p vectors.  ``M`` is
+    the sparse mass matrix or a :class:`~shipfe.solvers.factorization.SparseProduct` of it.
+    The reorthogonalisation is block classical Gram-Schmidt done twice ("twice is enough",
+    Giraud et al. 2005): matrix-matrix products instead of ARPACK's one vector at a time.  The
     projected matrix T = V^T M OP V is accumulated from the Gram-Schmidt coefficients; a Ritz
     pair (theta, V y) has the residual ||OP x - theta x||_M = ||B y_last||, B the coupling to
-    the next block.  The basis grows to ``max_basis`` vectors and is then thick-restarted
-    from its best Ritz vectors (Wu & Simon 2000); the Ritz vectors returned are M-orthonormal.
-    The per-step n x p arrays are allocated once: on the machines measured, first-touch page
-    faults on fresh large arrays cost several times the arithmetic.
+    the next block.  The basis grows to ``max_basis`` vectors and is then thick-restarted from
+    its best Ritz vectors (Wu & Simon 2000); the Ritz vectors returned are M-orthonormal.
+    Everything is column-major, as the solver wants its right-hand sides, and the per-step
+    n x p arrays are allocated once: first-touch page faults on fresh large arrays cost
+    several times the arithmetic on the machines measured.
     """
     n = M.shape[0]
     p = block or int(min(16, max(6, math.ceil(k / 6))))
@@ -207,31 +216,33 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
     m_max = min(m_max, n - p)
     if k + p > m_max:
         raise SolverError(f"block Lanczos: {k} modes need more than the {n} DOFs allow; use the dense solver")
+    Mop = M if isinstance(M, SparseProduct) else SparseProduct(M)
     rng = np.random.default_rng(seed)
-    V = np.empty((n, m_max + p))            # C order: the basis is read by rows in the products
+    V = np.empty((n, m_max + p), order="F")
     T = np.zeros((m_max + p, m_max + p))
     rhs = np.empty((n, p), order="F")       # the next solve's right-hand sides, M Q
-    sol = np.empty((n, p), order="F")
-    W = np.empty((n, p))
-    spare = (np.empty((n, p)), np.empty((n, p)))
-    prodT = np.empty((p, n))
+    W = np.empty((n, p), order="F")
+    MW = np.empty((n, p), order="F")
+    spare = (np.empty((n, p), order="F"), np.empty((n, p), order="F"))
+    prodT = np.empty((p, n))                # (C^T V^T), whose transpose is column-major n x p
     n_solves = restarts = 0
 
     def start_block(width: int, m: int) -> tuple[np.ndarray, np.ndarray]:
         """Fresh M-orthonormal directions OP(random), orthogonal to V[:, :m]."""
         nonlocal n_solves
-        Wr = np.ascontiguousarray(solve(np.asfortranarray(M @ rng.standard_normal((n, width)))))
+        R = np.asfortranarray(rng.standard_normal((n, width)))
+        Wr = np.asfortranarray(solve(Mop.dot(R)))
         n_solves += 1
-        Q, MQ, _, _ = _extend(Wr, m, spare=None)
-        return np.array(Q), np.array(MQ)
+        Q, MQ, _, _ = _extend(Wr, None, m)
+        return np.asfortranarray(Q), np.asfortranarray(MQ)
 
-    def _extend(W: np.ndarray, m: int, spare=None):
+    def _extend(W: np.ndarray, MW: np.ndarray | None, m: int, spare=None):
         """Project W off V[:, :m] (block classical Gram-Schmidt, twice) and orthonormalise it:
         (Q, MQ, h, B) with W = V h + Q B.  The second pass is needed every step: a single
         pass leaves the round-off along the converged Ritz vectors, which the operator then
         amplifies from step to step (Paige's loss of orthogonality)."""
         q = W.shape[1]
-        MW = M @ W
+        MW = Mop.dot(W, out=MW)
         scale = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, MW), 0.0))
         h = np.zeros((m, q))
         if m:
@@ -240,7 +251,7 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
                 c = VmT @ MW
                 W -= _times_basis(VmT, c, out=prodT[:q])
                 h += c
-                MW = M @ W
+                MW = Mop.dot(W, out=MW)
         Q, MQ, B = _m_orthonormalize(W, MW, scale, spare=spare if q == p else None)
         return Q, MQ, h, B
 
@@ -250,11 +261,12 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
     rhs[:, :q] = MQ
     cur, m = 0, q
     while True:
-        x = solve(rhs[:, :q], out=sol[:, :q])
+        Wq = W if q == p else np.empty((n, q), order="F")
+        x = solve(rhs[:, :q], out=Wq)
+        if x is not Wq:
+            Wq[...] = x
         n_solves += 1
-        Wq = W[:, :q] if q == p else np.empty((n, q))
-        Wq[...] = x
-        Q, MQ, h, B = _extend(Wq, m, spare=spare)
+        Q, MQ, h, B = _extend(Wq, MW if q == p else None, m, spare=spare)
         T[:m, cur:m] = h
         Tm = np.triu(T[:m, :m])
         Tm = Tm + np.triu(Tm, 1).T
@@ -265,7 +277,7 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
         if m >= k and np.all(res <= tol * np.abs(theta[:top])):
             if stats is not None:
                 stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts)
-            del W, spare, prodT, rhs, sol
+            del W, MW, spare, prodT, rhs
             return theta[:k], _times_basis(V[:, :m].T, Y[:, :k])
         q = Q.shape[1]
         if m + p > m_max:
@@ -292,14 +304,14 @@ def block_lanczos(solve, M: sp.spmatrix, k: int, block: int | None = None, max_b
         cur, m = m, m + q
 
 
-def _rayleigh_ritz(K: sp.spmatrix, M: sp.spmatrix, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rayleigh-Ritz of the pencil (K, M) on span(X): the eigenpairs of X^T K X z = lambda X^T M X z,
-    whose vectors X z are M-orthonormal to round-off whatever orthogonality X had lost."""
-    X = np.ascontiguousarray(X)
+    whose vectors X z are M-orthonormal to round-off whatever orthogonality X had lost.
+    K and M: sparse matrices or :class:`SparseProduct` s."""
     A = X.T @ (K @ X)
     Bm = X.T @ (M @ X)
     lam, Z = sla.eigh(0.5 * (A + A.T), 0.5 * (Bm + Bm.T))
-    return lam, X @ Z
+    return lam, _times_basis(X.T, Z)
 
 
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
@@ -369,16 +381,19 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
             k = min(n_want + max(4, n_want // 25), n - 2)
             stats: dict = {}
-            theta, X = block_lanczos(fac.solve, M, k, stats=stats)
+            Mop, Kop = SparseProduct(M), SparseProduct(K)
+            theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
             fac.free()                               # before the Rayleigh-Ritz: less peak memory
-            lam, X = _rayleigh_ritz(K, M, X)
+            lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
             op = spla.LinearOperator((n, n), matvec=fac.solve, matmat=fac.solve, dtype=float)
+            Mop = SparseProduct(M)
+            M_lin = spla.LinearOperator((n, n), matvec=Mop.dot, matmat=Mop.dot, dtype=float)
             which = "LM" if lower is None else "LA"
             try:
                 with single_threaded_blas() if fac.backend == "pardiso" else contextlib.nullcontext():
-                    lam, X = spla.eigsh(K, k=k, M=M, sigma=sigma, which=which, OPinv=op, ncv=ncv)
+                    lam, X = spla.eigsh(K, k=k, M=M_lin, sigma=sigma, which=which, OPinv=op, ncv=ncv)
             except spla.ArpackNoConvergence as err:
                 raise SolverError(f"Lanczos did not converge for {k} modes ({len(err.eigenvalues)} converged); "
                                   "try fewer modes or a range") from None
@@ -396,7 +411,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         lam_ret, X_ret = lam[sel], X[:, sel]
     else:
         lam_ret, X_ret = lam[:n_want], X[:, :n_want]
-    X_ret, residuals, orth = _certify(K, M, lam_ret, X_ret, sigma if sigma != 0 else -1.0)
+    X_ret, residuals, orth = _certify(SparseProduct(K), SparseProduct(M), lam_ret, X_ret,
+                                      sigma if sigma != 0 else -1.0)
 
     t2 = time.perf_counter()
     if not sturm:

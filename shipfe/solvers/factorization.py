@@ -86,8 +86,8 @@ class SuperLUFactorization(Factorization):
 _MKL = None
 
 
-def _mkl_pardiso():
-    """The MKL ``pardiso`` entry point, or None where MKL cannot be loaded."""
+def _mkl_library():
+    """MKL's runtime library (mkl_rt), or None where MKL cannot be loaded."""
     global _MKL
     if _MKL is None:
         try:
@@ -97,16 +97,101 @@ def _mkl_pardiso():
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 lib = PyPardisoSolver().libmkl
-            fn = lib.pardiso
-            fn.restype = None
-            _MKL = fn
+            lib.pardiso.restype = None
+            _MKL = lib
         except Exception:  # ImportError, OSError: no MKL on this machine
             _MKL = False
     return _MKL or None
 
 
+def _mkl_pardiso():
+    """The MKL ``pardiso`` entry point, or None where MKL cannot be loaded."""
+    lib = _mkl_library()
+    return None if lib is None else lib.pardiso
+
+
 def pardiso_available() -> bool:
     return _mkl_pardiso() is not None
+
+
+class _MatrixDescr(ctypes.Structure):
+    """MKL's ``struct matrix_descr`` (mkl_spblas.h): type, fill mode, diagonal type."""
+    _fields_ = [("type", ctypes.c_int), ("mode", ctypes.c_int), ("diag", ctypes.c_int)]
+
+
+class SparseProduct:
+    """y = A X for a real CSR matrix and a dense vector or block of either memory order.
+
+    Where MKL loads, the product runs in MKL's sparse BLAS (``mkl_sparse_d_mm``, multi-threaded;
+    inspector-executor API over shipfe's own CSR arrays, no copy).  At 300k DOF and 16 columns it
+    took 5-12 ms against scipy's 85-106 ms (benchmarks/README.md).  Elsewhere it is scipy's product.
+    ``A @ X`` and ``A.shape`` work as for the sparse matrix, so the eigen solver takes either.
+    """
+
+    _GENERAL, _FULL, _NON_UNIT = 20, 42, 50           # sparse_matrix_type_t, fill mode, diag type
+    _NON_TRANSPOSE, _ROW_MAJOR, _COL_MAJOR = 10, 101, 102
+
+    def __init__(self, A: sp.spmatrix) -> None:
+        self.A = sp.csr_matrix(A, dtype=float)
+        self.shape = self.A.shape
+        self._h = None
+        lib = _mkl_library()
+        if lib is None or max(self.A.nnz, self.shape[0]) >= 2**31 - 1:
+            return
+        self._lib = lib
+        self._ptr = np.ascontiguousarray(self.A.indptr, dtype=np.int32)
+        self._ind = np.ascontiguousarray(self.A.indices, dtype=np.int32)
+        self._val = np.ascontiguousarray(self.A.data, dtype=np.float64)
+        i32p = ctypes.POINTER(ctypes.c_int32)
+        h = ctypes.c_void_p()
+        lib.mkl_sparse_d_create_csr.restype = ctypes.c_int
+        status = lib.mkl_sparse_d_create_csr(ctypes.byref(h), 0, self.shape[0], self.shape[1],
+                                             self._ptr.ctypes.data_as(i32p), self._ptr[1:].ctypes.data_as(i32p),
+                                             self._ind.ctypes.data_as(i32p),
+                                             self._val.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+        if status == 0:
+            self._h = h
+            f64p = ctypes.POINTER(ctypes.c_double)
+            lib.mkl_sparse_d_mm.restype = ctypes.c_int
+            lib.mkl_sparse_d_mm.argtypes = [ctypes.c_int, ctypes.c_double, ctypes.c_void_p, _MatrixDescr,
+                                            ctypes.c_int, f64p, ctypes.c_int, ctypes.c_int, ctypes.c_double,
+                                            f64p, ctypes.c_int]
+            self._descr = _MatrixDescr(self._GENERAL, self._FULL, self._NON_UNIT)
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        return self.dot(X)
+
+    def dot(self, X: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        X = np.asarray(X)
+        if self._h is not None and X.ndim == 1 and X.dtype == np.float64 and len(X) == self.shape[1]:
+            return self.dot(np.ascontiguousarray(X).reshape(-1, 1))[:, 0]
+        if self._h is None or X.dtype != np.float64 or X.ndim != 2 or X.shape[0] != self.shape[1]:
+            return self.A @ X
+        if X.flags.f_contiguous:
+            layout, order, ld_in, ld_out = self._COL_MAJOR, "F", X.shape[0], self.shape[0]
+        else:
+            X = np.ascontiguousarray(X)
+            layout, order, ld_in, ld_out = self._ROW_MAJOR, "C", X.shape[1], X.shape[1]
+        if out is None or out.shape != (self.shape[0], X.shape[1]) or not out.flags[f"{order}_CONTIGUOUS"]:
+            out = np.empty((self.shape[0], X.shape[1]), order=order)
+        f64p = ctypes.POINTER(ctypes.c_double)
+        status = self._lib.mkl_sparse_d_mm(self._NON_TRANSPOSE, 1.0, self._h, self._descr, layout,
+                                           X.ctypes.data_as(f64p), X.shape[1], ld_in, 0.0,
+                                           out.ctypes.data_as(f64p), ld_out)
+        if status != 0:
+            raise SolverError(f"MKL sparse product failed with status {status}")
+        return out
+
+    def free(self) -> None:
+        if self._h is not None:
+            self._lib.mkl_sparse_destroy(self._h)
+            self._h = None
+
+    def __del__(self) -> None:
+        try:
+            self.free()
+        except Exception:
+            pass
 
 
 def upper_triangle(A: sp.spmatrix) -> sp.csr_matrix:

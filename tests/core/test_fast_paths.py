@@ -93,3 +93,27 @@ def test_block_lanczos_on_a_free_free_shell_girder():
     np.testing.assert_allclose(rb.eigenvalues[:6], ra.eigenvalues[:6], atol=1e-6 * lam_e)
     np.testing.assert_allclose(rb.eigenvalues[6:], ra.eigenvalues[6:], rtol=1e-9)
     assert rb.max_orthogonality_error < 1e-12
+
+
+def test_sparse_product_matches_scipy(monkeypatch):
+    """MKL's sparse times dense block or vector (either memory order, into a given array) equals
+    scipy's to round-off; without MKL it is scipy's product itself."""
+    from shipfe.solvers import factorization as fz
+
+    rng = np.random.default_rng(4)
+    A = sp.random(500, 500, density=0.02, random_state=5, format="csr") + sp.eye(500)
+    A = (A + A.T).tocsr()
+    P = fz.SparseProduct(A)
+    for order in "CF":
+        X = np.asarray(rng.standard_normal((500, 7)), order=order)
+        out = np.empty((500, 7), order=order)
+        Y = P.dot(X, out=out)
+        # the same sums in another order: round-off of a 20-term dot product
+        np.testing.assert_allclose(Y, A @ X, rtol=1e-13, atol=1e-13)
+        assert (Y is out) == (P._h is not None)
+    x = rng.standard_normal(500)
+    np.testing.assert_allclose(P @ x, A @ x, rtol=1e-13, atol=1e-13)
+    monkeypatch.setattr(fz, "_mkl_library", lambda: None)
+    Q = fz.SparseProduct(A)
+    assert Q._h is None
+    np.testing.assert_allclose(Q @ X, A @ X, rtol=1e-14)
