@@ -27,7 +27,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--backend", choices=("auto",) + BACKENDS, default="auto", help="sparse factorization")
     p.add_argument("--lanczos", choices=("auto", "block", "arpack"), default="auto",
                    help="Lanczos variant: ARPACK (one vector per solve) or block Lanczos (multi-right-hand-side "
-                        "solves); auto takes block Lanczos from 60 Lanczos vectors")
+                        "solves); auto takes block Lanczos from 60 Lanczos vectors or 50,000 DOFs")
     p.add_argument("--shift", type=float, default=DEFAULT_SHIFT_HZ, metavar="HZ",
                    help=f"shift below zero, sigma = -(2 pi HZ)^2 (default {DEFAULT_SHIFT_HZ})")
     p.set_defaults(run=run)

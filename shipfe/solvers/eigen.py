@@ -143,8 +143,11 @@ def _sturm_bound(lam_all: np.ndarray, n_keep: int, complete: bool = False) -> tu
 #: convergence of a Ritz pair of the shift-inverted operator: ||OP x - theta x||_M <= tol |theta|
 BLOCK_LANCZOS_TOL: float = 1e-9
 #: ``method="auto"`` uses block Lanczos from this many Lanczos vectors wanted (n_modes plus
-#: the guard modes) and ARPACK below; see benchmarks/README.md for the measurements
+#: the guard modes), or from this many DOFs, and ARPACK below both; measured in
+#: benchmarks/README.md: 20 modes at 111k / 300k / 1M DOF took 7.0 / 15.2 / 47.5 s by block
+#: Lanczos against 7.6 / 18.5 / 79.0 s by ARPACK, and 100 modes at 300k 27.0 against 97.3 s
 BLOCK_FROM_MODES: int = 60
+BLOCK_FROM_DOFS: int = 50_000
 
 
 def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
@@ -322,9 +325,9 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
 
     ``method``: ``"arpack"`` (scipy's ARPACK, one vector per solve) or ``"block"`` (block
     Lanczos: multi-right-hand-side solves and matrix-matrix reorthogonalisation); ``"auto"``
-    takes block Lanczos from ``BLOCK_FROM_MODES`` Lanczos vectors wanted, where ARPACK's
-    vector-at-a-time reorthogonalisation dominates, and ARPACK below, where it needs fewer
-    solves (measurements in benchmarks/README.md).
+    takes block Lanczos from ``BLOCK_FROM_MODES`` Lanczos vectors wanted or from
+    ``BLOCK_FROM_DOFS`` DOFs, where ARPACK's vector-at-a-time work dominates, and ARPACK on
+    small problems (measurements in benchmarks/README.md).
     """
     if method not in ("auto", "block", "arpack"):
         raise SolverError(f"unknown eigen method {method!r}; choose from auto, block, arpack")
@@ -375,7 +378,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None))
         timings["factorization_s"] = time.perf_counter() - t1
         k = min(n_want + extra, n - 2)
-        use_block = method == "block" or (method == "auto" and k >= BLOCK_FROM_MODES)
+        use_block = method == "block" or (method == "auto" and (k >= BLOCK_FROM_MODES or n >= BLOCK_FROM_DOFS))
         if use_block:
             # block Lanczos converges every vector it is asked for, so it gets fewer guard
             # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
