@@ -340,6 +340,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         backend = default_backend()
     K = sp.csr_matrix(K)
     M = sp.csr_matrix(M)
+    Kop, Mop = SparseProduct(K), SparseProduct(M)   # products with blocks of vectors (MKL where it loads)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     sigma = -hz_to_lambda(shift_hz)
@@ -384,14 +385,12 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
             k = min(n_want + max(4, n_want // 25), n - 2)
             stats: dict = {}
-            Mop, Kop = SparseProduct(M), SparseProduct(K)
             theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
             fac.free()                               # before the Rayleigh-Ritz: less peak memory
             lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
             op = spla.LinearOperator((n, n), matvec=fac.solve, matmat=fac.solve, dtype=float)
-            Mop = SparseProduct(M)
             M_lin = spla.LinearOperator((n, n), matvec=Mop.dot, matmat=Mop.dot, dtype=float)
             which = "LM" if lower is None else "LA"
             try:
@@ -414,8 +413,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         lam_ret, X_ret = lam[sel], X[:, sel]
     else:
         lam_ret, X_ret = lam[:n_want], X[:, :n_want]
-    X_ret, residuals, orth = _certify(SparseProduct(K), SparseProduct(M), lam_ret, X_ret,
-                                      sigma if sigma != 0 else -1.0)
+    X_ret, residuals, orth = _certify(Kop, Mop, lam_ret, X_ret, sigma if sigma != 0 else -1.0)
 
     t2 = time.perf_counter()
     if not sturm:

@@ -55,6 +55,12 @@ class Factorization:
     def free(self) -> None:
         """Release the memory of the factors."""
 
+    def __del__(self) -> None:
+        try:
+            self.free()
+        except Exception:
+            pass
+
 
 class SuperLUFactorization(Factorization):
     backend = "superlu"

@@ -142,9 +142,3 @@ class MumpsFactorization(Factorization):
         if getattr(self, "_h", None):
             self._lib.shipfe_mumps_free(self._h)
             self._h = None
-
-    def __del__(self) -> None:
-        try:
-            self.free()
-        except Exception:
-            pass
