@@ -106,7 +106,7 @@ def _certify(K, M, lam, X, sigma) -> tuple[np.ndarray, np.ndarray, float]:
     off-diagonal of Phi^T M Phi.  K and M: sparse matrices or :class:`SparseProduct` s (MKL's
     sparse BLAS, either memory order); without MKL, row-major copies (scipy's sparse times
     many vectors is ~3x faster that way).  In place, so that at most three n x m arrays are alive."""
-    fast = isinstance(K, SparseProduct) and K._h is not None
+    fast = isinstance(K, SparseProduct) and K.uses_mkl
     X = np.array(X, order="K" if fast else "C", dtype=float)
     MX = M @ X
     gm = np.einsum("ij,ij->j", X, MX)

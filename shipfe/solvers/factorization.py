@@ -164,6 +164,10 @@ class SparseProduct:
                                             f64p, ctypes.c_int]
             self._descr = _MatrixDescr(self._GENERAL, self._FULL, self._NON_UNIT)
 
+    @property
+    def uses_mkl(self) -> bool:
+        return self._h is not None
+
     def __matmul__(self, X: np.ndarray) -> np.ndarray:
         return self.dot(X)
 

@@ -45,13 +45,16 @@ def test_lowest_modes_against_dense(backend):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
-def test_interval_returns_every_mode(backend):
+@pytest.mark.parametrize("top, block", [(61, False), (101, True)])
+def test_interval_returns_every_mode(backend, top, block):
+    """40 modes in an interval go to ARPACK, 80 to block Lanczos, both from an indefinite shift at f1."""
     K, M, lam = pencil()
     f = lambda_to_hz(lam)
-    f1, f2 = 0.5 * (f[20] + f[21]), 0.5 * (f[60] + f[61])
+    f1, f2 = 0.5 * (f[20] + f[21]), 0.5 * (f[top - 1] + f[top])
     r = solve_modes(K, M, f_range=(f1, f2), backend=backend)
-    np.testing.assert_allclose(r.eigenvalues, lam[21:61], rtol=1e-10)
-    assert r.sturm.status == "passed" and r.sturm.expected == 40
+    assert ("lanczos_block_solves" in r.timings) == block
+    np.testing.assert_allclose(r.eigenvalues, lam[21:top], rtol=1e-10)
+    assert r.sturm.status == "passed" and r.sturm.expected == top - 21
 
 
 def test_sturm_check_detects_a_missed_mode(monkeypatch):
@@ -100,18 +103,6 @@ def test_many_modes_take_block_lanczos(backend):
     ra = solve_modes(K, M, n_modes=70, backend=backend, method="arpack")
     assert "lanczos_block_solves" not in ra.timings
     np.testing.assert_allclose(r.eigenvalues, ra.eigenvalues, rtol=1e-10)
-
-
-@pytest.mark.parametrize("backend", BACKENDS)
-def test_interval_with_many_modes_by_block_lanczos(backend):
-    """An interval of 80 modes: block Lanczos from an indefinite shift at f1."""
-    K, M, lam = pencil()
-    f = lambda_to_hz(lam)
-    f1, f2 = 0.5 * (f[20] + f[21]), 0.5 * (f[100] + f[101])
-    r = solve_modes(K, M, f_range=(f1, f2), backend=backend)
-    assert "lanczos_block_solves" in r.timings
-    np.testing.assert_allclose(r.eigenvalues, lam[21:101], rtol=1e-10)
-    assert r.sturm.status == "passed" and r.sturm.expected == 80
 
 
 def test_blas_thread_limit_is_optional(monkeypatch):

@@ -110,10 +110,10 @@ def test_sparse_product_matches_scipy(monkeypatch):
         Y = P.dot(X, out=out)
         # the same sums in another order: round-off of a 20-term dot product
         np.testing.assert_allclose(Y, A @ X, rtol=1e-13, atol=1e-13)
-        assert (Y is out) == (P._h is not None)
+        assert (Y is out) == P.uses_mkl
     x = rng.standard_normal(500)
     np.testing.assert_allclose(P @ x, A @ x, rtol=1e-13, atol=1e-13)
     monkeypatch.setattr(fz, "_mkl_library", lambda: None)
     Q = fz.SparseProduct(A)
-    assert Q._h is None
+    assert not Q.uses_mkl
     np.testing.assert_allclose(Q @ X, A @ X, rtol=1e-14)
