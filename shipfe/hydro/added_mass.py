@@ -230,25 +230,50 @@ class MatrixAddedMass:
 
 def lumped_added_mass(model: Model, stations: WettedStations, *, method: str = "conformal",
                       j_vertical="none", j_horizontal="none", n_nodes_j: int = 2, length: float | None = None,
-                      rho: float = RHO_SEAWATER, offsets=None, breadth=None, n_terms: int = 3) -> AddedMass:
+                      rho: float = RHO_SEAWATER, offsets=None, breadth=None, n_terms: int = 3,
+                      panels=None) -> AddedMass:
     """Sectional added mass x J x L_i per station, shared by effective width (vertical) and
     effective vertical extent (horizontal).  J factors use the ship's length ``length`` (default
     the wetted length), the maximum waterline breadth (vertical) and twice the maximum
-    draught (horizontal), for the n_nodes_j-node mode."""
-    res = sectional_added_mass(stations, lambda ids: model.xyz[model.node_rows(ids)], method, rho, offsets,
-                               n_terms, breadth)
+    draught (horizontal), for the n_nodes_j-node mode.
+
+    ``method``: "conformal" or "lewis" (2D strips), or "panel": the station totals come from
+    the 3D panel method (:mod:`shipfe.hydro.panel_method`) on ``panels`` (the full hull's
+    :class:`~shipfe.hydro.panel_method.WettedPanels`), each panel's share of the rigid-body
+    heave (vertical) and sway (horizontal) added mass summed over the station strips, so
+    that the 3D flow round the ends is in the distribution and the totals are the hull's
+    A_33 and A_22.  The 2D conformal sections are still computed and kept in ``sections``."""
+    if method not in ("conformal", "lewis", "panel"):
+        raise ModelError(f"added mass method {method!r}: use conformal, lewis or panel")
+    res = sectional_added_mass(stations, lambda ids: model.xyz[model.node_rows(ids)],
+                               "conformal" if method == "panel" else method, rho, offsets, n_terms, breadth)
     Lw = float(stations.x.max() - stations.x.min()) if length is None else float(length)
     Bmax = float(res.breadth.max())
     Tmax = float(res.draught.max())
     Jv = j_factor(j_vertical, n_nodes_j, Bmax, Lw)
     Jh = j_factor(j_horizontal, n_nodes_j, 2 * Tmax, Lw)
-    mz = stations.distribute(Jv * res.m_vertical * stations.spacing, "y")
-    my = stations.distribute(Jh * res.m_horizontal * stations.spacing, "z")
+    info = {"method": method, "length_m": Lw, "stations_by_method": {u: res.method.count(u) for u in set(res.method)},
+            "strip_total_kg": {"y": float(np.sum(res.m_horizontal * stations.spacing)),
+                               "z": float(np.sum(res.m_vertical * stations.spacing))}}
+    if method == "panel":
+        if panels is None:
+            raise ModelError("added mass method 'panel' needs the wetted hull panels")
+        from .panel_method import panel_added_mass
+
+        pam = panel_added_mass(panels, rho=rho)
+        per_v = pam.strip_distribution(stations.x, 2)
+        per_h = pam.strip_distribution(stations.x, 1)
+        info.update({"n_panels": panels.n_panels, "panel_matrix_kg": pam.matrix.tolist(),
+                     "panel_reference_m": pam.reference.tolist(), "panel_asymmetry": pam.asymmetry})
+    else:
+        per_v = res.m_vertical * stations.spacing
+        per_h = res.m_horizontal * stations.spacing
+    mz = stations.distribute(Jv * per_v, "y")
+    my = stations.distribute(Jh * per_h, "z")
     mass = np.zeros((len(stations.node), 3))
     mass[:, 1] = my
     mass[:, 2] = mz
-    return AddedMass(stations.node.copy(), mass, res, Jv, Jh, {"method": method, "length_m": Lw,
-                     "stations_by_method": {u: res.method.count(u) for u in set(res.method)}})
+    return AddedMass(stations.node.copy(), mass, res, Jv, Jh, info)
 
 
 __all__ = ["sway_added_mass", "sway_added_mass_lewis", "j_factor", "sectional_added_mass", "SectionResult",

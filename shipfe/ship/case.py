@@ -25,7 +25,10 @@ modes with labels and a Table-V-like frequency table.
     trim = 0.0                    # metres by the stern, with a numeric draught
     rho = 1025.0
     buoyancy = "springs"          # springs | bars | none
-    added_mass = "conformal"      # conformal | lewis | none
+    added_mass = "conformal"      # conformal | lewis (2D strips) | panel (3D) | none
+    panel_size = 5.0              # m, panels of the 3D method on a generator hull
+    panel_element_set = "hull_shell"  # imported models: the shell set(s) (a name or a list)
+                                  # whose elements are the panels; closed below the waterline
     j_vertical = "none"           # none | townsin | lewis | number
     j_horizontal = "none"
 
@@ -64,7 +67,7 @@ from .wet import ship_modal_analysis
 _MODEL_KEYS = {"generator", "file", "sections", "element_size", "half", "symmetry", "hull_element_set", "params",
                "hull", "name"}
 _HYDRO_KEYS = {"draught", "trim", "rho", "buoyancy", "added_mass", "j_vertical", "j_horizontal", "bar_length",
-               "n_terms", "j_nodes"}
+               "n_terms", "j_nodes", "panel_size", "panel_element_set"}
 
 
 @dataclass
@@ -260,7 +263,12 @@ def run_case(data: dict | str | Path, *, n_modes: int | None = None, f_range=Non
         if tm is not None:
             def offsets(x, zw, _h=tm.hull):
                 return _h.section_offsets(x, zw)
-        am = lumped_added_mass(model, st, method=am_kind, j_vertical=hcfg.get("j_vertical", "none"),
+        panels = None
+        if am_kind == "panel":
+            panels = _hull_panels(tm, model, hcfg.get("panel_element_set", hull_set), hs,
+                                  float(hcfg.get("panel_size", 5.0)), path,
+                                  draught, float(hcfg.get("trim", 0.0)), L, x_mid, st.symmetry_factor < 1.0)
+        am = lumped_added_mass(model, st, method=am_kind, panels=panels, j_vertical=hcfg.get("j_vertical", "none"),
                                j_horizontal=hcfg.get("j_horizontal", "none"), n_nodes_j=int(hcfg.get("j_nodes", 2)),
                                length=L, rho=rho, offsets=offsets, breadth=breadth,
                                n_terms=int(hcfg.get("n_terms", 3)))
@@ -314,6 +322,36 @@ def run_case(data: dict | str | Path, *, n_modes: int | None = None, f_range=Non
     timings["total_s"] = time.perf_counter() - t0
     return ShipCaseResult(name, path, model, hs, bs, am, rows, wet, dry, wet_labels, dry_labels, emm, ref, notes,
                           timings)
+
+
+def _hull_panels(tm, model: Model, hull_set, hs, panel_size: float, path, draught, trim: float, L: float,
+                 x_mid: float, half: bool):
+    """Wetted panels for the 3D added mass: from the generator's hull surface at about
+    ``panel_size`` metres, or from the hull shell elements of an imported model (mirrored in
+    y = 0 for a half model), cut at the waterplane."""
+    from ..hydro.hydrostatics import _plane
+    from ..hydro.panel_method import model_hull_triangles, wetted_panels
+
+    if not 0.2 <= panel_size <= 100.0:
+        raise _err(path, f"panel_size {panel_size!r} m: give 0.2 to 100 m", "hydro.panel_size")
+    if hs is not None:
+        n_p, p0 = _plane(hs.draught, hs.trim, hs.L, hs.x_mid)
+    else:
+        n_p, p0 = _plane(float(draught), trim, L, x_mid)
+    if tm is not None:
+        h = tm.hull
+        n_x = int(np.ceil((h.x_stem - h.x_transom) / panel_size)) + 1
+        n_girth = int(np.ceil((h.B / 2 + h.D) / panel_size)) + 1
+        surf = h.surface(n_x, n_girth)
+        tri = np.asarray(surf.vertices)[np.asarray(surf.faces)]
+    else:
+        try:
+            tri = model_hull_triangles(model, hull_set, mirror_y=half)
+            return wetted_panels(tri, p0, n_p)
+        except ModelError as e:
+            raise _err(path, f"{e} (panels from element set(s) {hull_set!r}; choose others with "
+                             "panel_element_set, or use added_mass = 'conformal')", "hydro.panel_element_set") from None
+    return wetted_panels(tri, p0, n_p)
 
 
 def wet_model(case: str | Path) -> Model:
@@ -384,8 +422,14 @@ def case_report(res: ShipCaseResult) -> str:
     if res.added_mass is not None:
         t = res.added_mass.totals()
         f = 2.0 if str(m.meta.get("symmetry", "")).startswith("half") else 1.0
+        info = res.added_mass.info
+        how = info.get("method", "?")
+        if how == "panel":
+            st = info["strip_total_kg"]
+            how = (f"3D panel method, {info['n_panels']} panels; the 2D conformal strips would give "
+                   f"{st['z'] / 1e3:.1f} t / {st['y'] / 1e3:.1f} t")
         parts.append(f"added mass: vertical {f * t['z'] / 1e3:.1f} t, horizontal {f * t['y'] / 1e3:.1f} t "
-                     f"(J vertical {res.added_mass.j_vertical:.3f}, horizontal {res.added_mass.j_horizontal:.3f})")
+                     f"(J vertical {res.added_mass.j_vertical:.3f}, horizontal {res.added_mass.j_horizontal:.3f}; {how})")
     parts.append(format_mass_table(res.mass_rows, ref_mass or None))
     parts.append(mode_table(res))
     return "\n".join(parts)
@@ -405,7 +449,14 @@ def case_json(res: ShipCaseResult) -> dict:
     if res.hydrostatics is not None:
         out["hydrostatics"] = res.hydrostatics.to_dict()
     if res.added_mass is not None:
-        out["added_mass_kg"] = res.added_mass.totals()
+        f = 2.0 if str(res.model.meta.get("symmetry", "")).startswith("half") else 1.0
+        out["added_mass_kg"] = {k: f * v for k, v in res.added_mass.totals().items()}
+        out["added_mass_method"] = res.added_mass.info.get("method")
+        if "strip_total_kg" in res.added_mass.info:
+            out["added_mass_2d_strip_kg"] = res.added_mass.info["strip_total_kg"]
+        if "panel_matrix_kg" in res.added_mass.info:
+            out["added_mass_panel"] = {k: res.added_mass.info[k] for k in
+                                       ("n_panels", "panel_matrix_kg", "panel_reference_m", "panel_asymmetry")}
     if res.effective_mass is not None:
         out["effective_modal_mass"] = {d: [float(v) for v in res.effective_mass[:, i]]
                                        for i, d in enumerate(("x", "y", "z", "rx", "ry", "rz"))}

@@ -16,17 +16,10 @@ from shipfe.ship.mode_id import label_modes, mac, mac_on_nodes
 from shipfe.ship.symmetry import apply_symmetry
 from shipfe.ship.wet import ship_modal_analysis
 
+from hull_helpers import small_case
+
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "meshes" / "tanker" / "small.toml"
-
-
-def small_case(**over):
-    import tomllib
-
-    data = tomllib.loads(SMALL.read_text())
-    for sec, vals in over.items():
-        data.setdefault(sec, {}).update(vals)
-    return data
 
 
 @pytest.fixture(scope="module")
