@@ -26,7 +26,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import SolverError
-from .factorization import (SparseProduct, count_below, default_backend, factorize, shifted_matrix,
+from .factorization import (SparseProduct, count_below, default_backend, factorize, gemm, shifted_matrix,
                             single_threaded_blas)
 
 #: default shift below zero, as a frequency: sigma = -(2 pi f)^2
@@ -166,17 +166,13 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
     targets = [spare, (W, MW)] if spare is not None else [None, None]
     B = np.eye(W.shape[1])
     for sweep in range(2):
-        G = Q.T @ MQ
+        G = gemm(Q, MQ, trans_a=True) if Q.flags.f_contiguous and MQ.flags.f_contiguous else Q.T @ MQ
         s, U = np.linalg.eigh(0.5 * (G + G.T))
         keep = s > tiny ** 2
-        R = U[:, keep] / np.sqrt(s[keep])
+        R = np.asfortranarray(U[:, keep] / np.sqrt(s[keep]))
         out = targets[sweep]
-        if out is not None and R.shape[1] == W.shape[1] and Q.flags.f_contiguous:
-            # column-major Q R = (R^T Q^T)^T, written straight into the spare arrays
-            RT = np.ascontiguousarray(R.T)
-            np.matmul(RT, Q.T, out=out[0].T)
-            np.matmul(RT, MQ.T, out=out[1].T)
-            Q, MQ = out
+        if out is not None and R.shape[1] == W.shape[1] and Q.flags.f_contiguous and MQ.flags.f_contiguous:
+            Q, MQ = gemm(Q, R, out=out[0]), gemm(MQ, R, out=out[1])   # into the spare arrays
         else:
             Q, MQ = Q @ R, MQ @ R
         B = (np.sqrt(s[keep])[:, None] * U[:, keep].T) @ B
@@ -184,13 +180,6 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
             break  # well conditioned: one pass leaves Q orthonormal to about eps * cond(G)
         tiny = 1e-8  # second pass: the first has normalised the kept directions
     return Q, MQ, B
-
-
-def _times_basis(VmT: np.ndarray, C: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """V C for a tall basis V (given as the view V^T) and a small C, computed as (C^T V^T)^T:
-    OpenBLAS runs that shape 2-3x faster than the tall-times-small product (measured in
-    benchmarks/README.md).  The result is a column-major view."""
-    return np.matmul(np.ascontiguousarray(C.T), VmT, out=out).T
 
 
 def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | None = None,
@@ -227,7 +216,6 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     W = np.empty((n, p), order="F")
     MW = np.empty((n, p), order="F")
     spare = (np.empty((n, p), order="F"), np.empty((n, p), order="F"))
-    prodT = np.empty((p, n))                # (C^T V^T), whose transpose is column-major n x p
     n_solves = restarts = 0
 
     def start_block(width: int, m: int) -> tuple[np.ndarray, np.ndarray]:
@@ -249,10 +237,10 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         scale = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, MW), 0.0))
         h = np.zeros((m, q))
         if m:
-            VmT = V[:, :m].T
+            Vm = V[:, :m]
             for _ in range(2):
-                c = VmT @ MW
-                W -= _times_basis(VmT, c, out=prodT[:q])
+                c = gemm(Vm, MW, trans_a=True)                       # V^T M W
+                gemm(Vm, c, out=W, alpha=-1.0, beta=1.0)              # W -= V c, in place
                 h += c
                 MW = Mop.dot(W, out=MW)
         Q, MQ, B = _m_orthonormalize(W, MW, scale, spare=spare if q == p else None)
@@ -280,8 +268,8 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         if m >= k and np.all(res <= tol * np.abs(theta[:top])):
             if stats is not None:
                 stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts)
-            del W, MW, spare, prodT, rhs
-            return theta[:k], _times_basis(V[:, :m].T, Y[:, :k])
+            del W, MW, spare, rhs
+            return theta[:k], gemm(V[:, :m], np.asfortranarray(Y[:, :k]))
         q = Q.shape[1]
         if m + p > m_max:
             # thick restart (Wu & Simon 2000): keep the best Ritz vectors, whose couplings to the
@@ -291,7 +279,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
                 raise SolverError(f"block Lanczos did not converge {k} modes in {max_restarts} restarts of a "
                                   f"{m_max}-vector basis; {int(np.sum(res <= tol * np.abs(theta[:top])))} converged")
             keep = int(min(m, max(k + p, (m_max + k) // 2)))
-            V[:, :keep] = _times_basis(V[:, :m].T, Y[:, :keep])
+            V[:, :keep] = gemm(V[:, :m], np.asfortranarray(Y[:, :keep]))
             T[:] = 0.0
             T[:keep, :keep] = np.diag(theta[:keep])
             m = keep
@@ -314,7 +302,7 @@ def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     A = X.T @ (K @ X)
     Bm = X.T @ (M @ X)
     lam, Z = sla.eigh(0.5 * (A + A.T), 0.5 * (Bm + Bm.T))
-    return lam, _times_basis(X.T, Z)
+    return lam, gemm(np.asfortranarray(X), np.asfortranarray(Z))
 
 
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
@@ -385,9 +373,13 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
             k = min(n_want + max(4, n_want // 25), n - 2)
             stats: dict = {}
-            theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
-            fac.free()                               # before the Rayleigh-Ritz: less peak memory
-            lam, X = _rayleigh_ritz(Kop, Mop, X)
+            # with MKL the solves, sparse products and tall GEMMs all run in MKL's thread pool;
+            # numpy's OpenBLAS, left with the small dense work, is held to one thread so that
+            # its idle threads do not spin on the cores MKL is using
+            with single_threaded_blas() if Mop.uses_mkl else contextlib.nullcontext():
+                theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
+                fac.free()                           # before the Rayleigh-Ritz: less peak memory
+                lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
             op = spla.LinearOperator((n, n), matvec=fac.solve, matmat=fac.solve, dtype=float)

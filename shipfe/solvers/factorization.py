@@ -96,18 +96,43 @@ def _mkl_library():
     """MKL's runtime library (mkl_rt), or None where MKL cannot be loaded."""
     global _MKL
     if _MKL is None:
-        try:
-            import pypardiso  # noqa: F401  (only its library finder is used)
-            from pypardiso.pardiso_wrapper import PyPardisoSolver
+        lib = _mkl_next_to_python()
+        if lib is None:
+            try:
+                import pypardiso  # noqa: F401  (only its library finder is used)
+                from pypardiso.pardiso_wrapper import PyPardisoSolver
 
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                lib = PyPardisoSolver().libmkl
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    lib = PyPardisoSolver().libmkl
+            except Exception:  # ImportError, OSError: no MKL on this machine
+                lib = None
+        if lib is not None:
             lib.pardiso.restype = None
-            _MKL = lib
-        except Exception:  # ImportError, OSError: no MKL on this machine
-            _MKL = False
+        _MKL = lib if lib is not None else False
     return _MKL or None
+
+
+def _mkl_next_to_python():
+    """mkl_rt from the folder where pip and conda put it (the environment's lib/, or
+    Library/bin on Windows), or from $PYPARDISO_MKL_RT: a direct look that saves the 0.1-0.3 s
+    of pypardiso's search (ldconfig and a recursive glob); None where it is not there."""
+    import glob
+    import os
+    import sys
+
+    named = os.environ.get("PYPARDISO_MKL_RT")
+    found = [named] if named else []
+    for folder, pattern in (("lib", "libmkl_rt.so*"), ("lib", "libmkl_rt*.dylib"), ("Library/bin", "mkl_rt*.dll")):
+        found += sorted(glob.glob(os.path.join(sys.prefix, folder, pattern)))
+    for path in found:
+        try:
+            lib = ctypes.CDLL(path)
+            lib.pardiso  # noqa: B018  (the entry point must be there)
+            return lib
+        except (OSError, AttributeError):
+            continue
+    return None
 
 
 def _mkl_pardiso():
@@ -334,17 +359,65 @@ class PardisoFactorization(Factorization):
         self._h.free()
 
 
+_COL_MAJOR, _NO_TRANS, _TRANS = 102, 111, 112   # CBLAS_LAYOUT, CBLAS_TRANSPOSE
+
+
+def gemm(A: np.ndarray, B: np.ndarray, out: np.ndarray | None = None, alpha: float = 1.0, beta: float = 0.0,
+         trans_a: bool = False) -> np.ndarray:
+    """out = alpha op(A) B + beta out, op(A) = A or A^T, for column-major float64 matrices.
+
+    Where MKL loads this is MKL's ``cblas_dgemm``, which runs in the same OpenMP thread pool as
+    the PARDISO solves and the sparse products between which the eigen solver calls it: with
+    numpy's OpenBLAS there, each library's idle threads spin on the cores the other one is
+    using (measured in benchmarks/README.md).  The update of a tall block in place
+    (``out=W, alpha=-1, beta=1``) needs no temporary.  Elsewhere, or for operands that are not
+    column-major, it is numpy's product.  ``out`` (when given) must be column-major; with
+    beta = 0 its contents are ignored."""
+    m, k = (A.shape[1], A.shape[0]) if trans_a else A.shape
+    if B.shape[0] != k:
+        raise ValueError(f"gemm: shapes {A.shape}{'^T' if trans_a else ''} and {B.shape} do not match")
+    n = B.shape[1]
+    lib = _mkl_library()
+    ok = (lib is not None and A.dtype == B.dtype == np.float64 and A.flags.f_contiguous and B.flags.f_contiguous
+          and (out is None or (out.flags.f_contiguous and out.shape == (m, n) and out.dtype == np.float64))
+          and min(m, n, k) > 0)
+    if not ok:
+        # (B^T A^T)^T: OpenBLAS runs a tall-times-small product 2-3x faster in that shape
+        prod = A.T @ B if trans_a else (B.T @ A.T).T
+        if alpha != 1.0:
+            prod = alpha * prod
+        if out is None:
+            return np.asfortranarray(prod)
+        if beta == 0.0:
+            out[...] = prod
+        else:
+            out *= beta
+            out += prod
+        return out
+    if out is None:
+        out = np.empty((m, n), order="F")
+        beta = 0.0
+    f64p = ctypes.POINTER(ctypes.c_double)
+    fn = lib.cblas_dgemm
+    fn.restype = None
+    fn(_COL_MAJOR, _TRANS if trans_a else _NO_TRANS, _NO_TRANS, m, n, k, ctypes.c_double(alpha),
+       A.ctypes.data_as(f64p), max(1, A.shape[0]), B.ctypes.data_as(f64p), max(1, B.shape[0]),
+       ctypes.c_double(beta), out.ctypes.data_as(f64p), max(1, m))
+    return out
+
+
 def single_threaded_blas():
-    """A context in which numpy's BLAS (OpenBLAS) runs on one thread, where threadpoolctl is
-    installed.  Between the PARDISO solves of a single-vector Lanczos, OpenBLAS threads left
+    """A context in which numpy's OpenBLAS runs on one thread (MKL keeps its threads), where
+    threadpoolctl is installed.  Between the PARDISO solves of a single-vector Lanczos, OpenBLAS threads left
     spinning after ARPACK's matrix-vector products compete with MKL's solve threads for the
     cores; on two cores this made each solve about 2x slower (benchmarks/README.md).  The
     vector-at-a-time BLAS work there is bound by memory bandwidth, so one thread loses little."""
     try:
-        from threadpoolctl import threadpool_limits
+        from threadpoolctl import ThreadpoolController
     except ImportError:
         return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
+    # OpenBLAS only: MKL (also a "blas" to threadpoolctl) runs the solves and keeps its threads
+    return ThreadpoolController().select(internal_api="openblas").limit(limits=1)
 
 
 def mumps_available() -> bool:
@@ -371,6 +444,12 @@ def default_backend() -> str:
 #: so it is used where only the inertia is wanted (measurements in benchmarks/README.md)
 ORDERING_FOR_SOLVES = 3
 ORDERING_FOR_INERTIA = 0
+#: iparm for factors that are solved with: nested dissection and the two-level factorization
+#: (iparm(24) = 1), whose triangular solves parallelise better over a few right-hand sides
+#: (6 right-hand sides at 111k DOF: 43 ms against 74 ms, the same factorization time and
+#: residual; benchmarks/README.md).  It needs a nested-dissection ordering.
+IPARM_FOR_SOLVES = {1: ORDERING_FOR_SOLVES, 23: 1}
+IPARM_FOR_INERTIA = {1: ORDERING_FOR_INERTIA}
 
 
 def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = False,
@@ -380,8 +459,8 @@ def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = F
     if backend == "auto":
         backend = default_backend()
     if backend == "pardiso":
-        ordering = ORDERING_FOR_INERTIA if for_inertia_only else ORDERING_FOR_SOLVES
-        return PardisoFactorization(A, positive_definite=positive_definite, iparm={1: ordering})
+        return PardisoFactorization(A, positive_definite=positive_definite,
+                                    iparm=IPARM_FOR_INERTIA if for_inertia_only else IPARM_FOR_SOLVES)
     if backend == "mumps":
         from .mumps import MumpsFactorization
 

@@ -117,3 +117,33 @@ def test_sparse_product_matches_scipy(monkeypatch):
     Q = fz.SparseProduct(A)
     assert not Q.uses_mkl
     np.testing.assert_allclose(Q @ X, A @ X, rtol=1e-14)
+
+
+def test_gemm_matches_numpy_with_and_without_mkl(monkeypatch):
+    """MKL's dgemm (plain, transposed, in-place update of a tall block) equals numpy's product
+    to round-off; without MKL, or for row-major operands, it is numpy's product."""
+    from shipfe.solvers import factorization as fz
+
+    rng = np.random.default_rng(7)
+    V = np.asfortranarray(rng.standard_normal((3000, 40)))
+    W = np.asfortranarray(rng.standard_normal((3000, 6)))
+    C = np.asfortranarray(rng.standard_normal((40, 6)))
+    for mkl in (True, False):
+        if not mkl:
+            monkeypatch.setattr(fz, "_mkl_library", lambda: None)
+        # sums of 40 / 3000 products: round-off well below 1e-12 of the entries' size
+        np.testing.assert_allclose(fz.gemm(V, W, trans_a=True), V.T @ W, rtol=1e-12, atol=1e-11)
+        np.testing.assert_allclose(fz.gemm(V, C), V @ C, rtol=1e-12, atol=1e-12)
+        out = W.copy(order="F")
+        got = fz.gemm(V, C, out=out, alpha=-1.0, beta=1.0)
+        assert got is out
+        np.testing.assert_allclose(out, W - V @ C, rtol=1e-12, atol=1e-12)
+        garbage = np.full((3000, 6), np.nan, order="F")      # beta = 0 ignores what out holds
+        np.testing.assert_allclose(fz.gemm(V, C, out=garbage), V @ C, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(fz.gemm(np.ascontiguousarray(V), C), V @ C, rtol=1e-12, atol=1e-12)
+    try:
+        fz.gemm(V, W)
+    except ValueError as e:
+        assert "do not match" in str(e)
+    else:
+        raise AssertionError("mismatched shapes must raise")
