@@ -1,31 +1,36 @@
-"""Infinite-frequency added mass of a 3D hull by a constant-source panel method.
+"""Infinite-frequency added mass of a 3D hull by a low-order panel method.
 
-The wetted hull is cut into flat triangles carrying a uniform source density sigma_j
-(Hess and Smith 1964).  At infinite frequency the free surface is a node of the potential
-(phi = 0), so each source has an image of opposite sign in the waterplane:
+The wetted hull is cut into flat triangles on which the potential phi is constant (collocated
+at the centroids).  At infinite frequency the free surface is a node of the potential
+(phi = 0), so the Green function carries an image of opposite sign in the waterplane:
 
-    G(p, q) = -(1 / 4 pi) [ 1 / |p - q| - 1 / |p - q'| ],   q' = q mirrored in the waterplane.
+    G(p, q) = 1 / |p - q| - 1 / |p - q'|,   q' = q mirrored in the waterplane.
 
-The body condition at each panel centroid c_i (n_i: unit normal out of the hull, into the
-water) for the six rigid-body motions k (n_k = n for surge, sway, heave; (r - r_ref) x n for
-roll, pitch, yaw) is
+Green's identity on the wetted surface S (n: unit normal out of the hull, into the water;
+the waterplane terms vanish with G and phi) gives at each centroid c_i, for each of the six
+rigid-body motions k (v_n = n_k: n for surge, sway, heave; (r - r_ref) x n for roll, pitch,
+yaw), the direct ("potential") formulation
 
-    sigma_i / 2 + sum_j sigma_j dG(c_i, panel j) / dn_i = n_k,i
+    phi_i / 2 - sum_j phi_j W_ij = -(1 / 4 pi) sum_j S_ij n_k,j
 
-(the 1/2 is the jump of the normal velocity across a source sheet; the principal value of the
-panel's own term is zero, as the panel is flat).  Then phi_i = sum_j sigma_j G(c_i, panel j)
-and the added-mass matrix is
+with S_ij = int_j G dA and W_ij = (1 / 4 pi) int_j dG / dn_q dA, the latter the solid angle of
+panel j (and of its image, with the opposite sign) seen from c_i over 4 pi, exact for flat
+triangles (van Oosterom and Strackee 1983).  A panel's own W is zero (c_i lies in its plane),
+and the direct terms of a closed surface sum to -1/2.  The added-mass matrix is then
 
     A_kl = -rho sum_i phi_l,i n_k,i a_i
 
-(e.g. Newman, Marine Hydrodynamics, 1977, sec. 4.13).  A sphere moving in unbounded water
-gives its exact 2/3 pi rho R^3 back from this formula; half of the double body of a floating
-hull is what the image term represents.
+(e.g. Newman, Marine Hydrodynamics, 1977, secs. 4.8 and 4.13; the low-order scheme of WAMIT's
+potential formulation).  For a sphere in unbounded water this converges to the exact
+2/3 pi rho R^3 at second order in the panel size; a floating hull gives half of its double
+body, which is what the image term represents.
 
-The integrals of 1/r and its gradient over a source panel are taken by the centroid rule
-where the panel is far (distance over ``far`` panel diameters), over 4^2 or 4^4 equal
-sub-triangles where it is near, and, for the potential of a panel at its own centroid, in
-closed form (the in-plane formula sum over edges h_e ln((r_2 + s_2) / (r_1 + s_1))).
+S_ij is taken by the centroid rule where the panel is far (more than ``far`` panel diameters
+away), over 4^2 or 4^4 equal sub-triangles where it is near, and for a panel at its own
+centroid in closed form (the in-plane formula sum over edges h_e ln((r_2 + s_2) / (r_1 + s_1))).
+A source-density (Hess and Smith) form of the same scheme was tried first: with flat panels
+its normal-velocity kernel has an O(h) error on curved surfaces (sphere: 3.7 / 2.6 / 1.5 % at
+320 / 1,280 / 5,120 panels), against 2.1 / 0.55 / 0.16 % here.
 
 ``strip_distribution`` sums the panel contributions -rho phi_k n_k a over station strips,
 which gives a sectional added-mass distribution with the 3D end flow in it (its total is the
@@ -33,8 +38,9 @@ rigid-body A_33 or A_22 of the whole hull).  That is how the ship layer uses thi
 the 3D distribution takes the place of the 2D strip values and is shared among the wetted
 nodes in the same way (``shipfe.hydro.added_mass``).
 
-Cost: two dense N x N matrices and one LU, so N up to a few thousand panels (about 5,000 in
-1 GiB and a few seconds on two cores).
+Cost: one dense N x N matrix, its LU and N x N influence blocks built by rows, so N up to a
+few thousand panels (2,878 for the example tanker: about 3 s on two cores); ``MAX_PANELS``
+caps it.
 """
 from __future__ import annotations
 
@@ -48,7 +54,7 @@ from ..errors import ModelError
 
 __all__ = ["WettedPanels", "wetted_panels", "PanelAddedMass", "panel_added_mass", "model_hull_triangles", "MAX_PANELS"]
 
-#: largest panel count accepted (two dense float64 N x N matrices: 1 GiB at 8,000)
+#: largest panel count accepted (a dense float64 N x N matrix: 0.5 GiB at 8,000, and its LU)
 MAX_PANELS = 8000
 
 _SUB = {}
@@ -295,7 +301,7 @@ def panel_added_mass(panels: WettedPanels, *, rho: float = RHO_SEAWATER, referen
     N = panels.n_panels
     if N > MAX_PANELS:
         raise ModelError(f"panel method: {N} panels is more than the {MAX_PANELS} this dense solver takes "
-                         f"(two {N} x {N} matrices); use a coarser panel mesh")
+                         f"(a {N} x {N} matrix and its LU); use a coarser panel mesh")
     ref = panels.plane_point if reference is None else np.asarray(reference, dtype=float)
     inf = _Influence(panels, far, near)
     nk = _generalized_normals(panels, ref)
