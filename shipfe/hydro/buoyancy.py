@@ -102,12 +102,20 @@ def wetted_stations(model: Model, waterline, element_set: str | None = "hull_she
         raise ModelError(f"no shell elements in the hull element set {element_set!r}")
     symmetry = symmetry or str(model.meta.get("symmetry", "full"))
     fac = 0.5 if symmetry.startswith("half") or symmetry in ("symmetric", "antisymmetric") else 1.0
+    span = np.ptp(model.xyz[:, 0]) if model.n_nodes else 1.0
+    x_tol = 1e-6 * max(span, 1.0) if x_tol is None else x_tol
+    # plates lying in a plane x = const (a transom, closed ends) are not cut by the station
+    # planes: their edges would count the end's whole face as contour
+    blocks = [c[np.ptp(model.xyz[model.node_rows(c.ravel(), "hull element set")].reshape(*c.shape, 3)[..., 0],
+                       axis=1) > x_tol] for c in blocks]
+    blocks = [c for c in blocks if len(c)]
+    if not blocks:
+        raise ModelError(f"the hull element set {element_set!r} has only plates in planes x = const; "
+                         "the stations need the bottom and side plating")
     edges = np.vstack([c[:, _EDGES[c.shape[1]]].reshape(-1, 2) for c in blocks])
     edges = np.unique(np.sort(edges, axis=1), axis=0)
     hull_nodes = np.unique(edges)
     xyz = model.xyz[model.node_rows(hull_nodes, "hull element set")]
-    span = np.ptp(model.xyz[:, 0]) if model.n_nodes else 1.0
-    x_tol = 1e-6 * max(span, 1.0) if x_tol is None else x_tol
     zw = np.asarray(waterline(xyz[:, 0]), dtype=float)
     wet = xyz[:, 2] <= zw + 1e-9
     if not np.any(wet):

@@ -56,6 +56,24 @@ def test_box_sums_exact_and_heave():
     assert np.any(np.abs(r.frequencies_hz / f - 1) < 1e-3)
 
 
+def test_plates_in_station_planes_are_not_contour():
+    """A hull set with closed ends (a transom, end plates): the end plates lie in the end
+    stations' planes and must not add their whole face to the contour there.  Before this was
+    handled, the 20 x 6 m barge's springs summed to 2.25 rho g A_wp."""
+    from hull_helpers import barge_model
+
+    m, _ = barge_model(flip_every=3)
+    st = wetted_stations(m, lambda x: np.full_like(x, 2.5), "hull_shell")
+    # the stations' breadths are the 6 m box breadth, and the springs rho g B L exactly
+    np.testing.assert_allclose(st.contour_breadth(), 6.0, rtol=1e-9)
+    assert buoyancy_springs(st).total == pytest.approx(RG * 6.0 * 20.0, rel=1e-9)
+    # a set of end plates only has no stations
+    ends = m.blocks[0].ids[np.ptp(m.xyz[m.node_rows(m.blocks[0].conn.ravel())].reshape(-1, 3, 3)[..., 0], axis=1) == 0]
+    m.element_sets["ends"] = ends
+    with pytest.raises(ModelError, match="planes x = const"):
+        wetted_stations(m, lambda x: np.full_like(x, 2.5), "ends")
+
+
 def test_bars_equal_springs():
     g, m1 = box_on_water()
     _, m2 = box_on_water()
