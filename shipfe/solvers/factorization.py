@@ -408,10 +408,12 @@ def gemm(A: np.ndarray, B: np.ndarray, out: np.ndarray | None = None, alpha: flo
 
 def single_threaded_blas():
     """A context in which numpy's OpenBLAS runs on one thread (MKL keeps its threads), where
-    threadpoolctl is installed.  Between the PARDISO solves of a single-vector Lanczos, OpenBLAS threads left
-    spinning after ARPACK's matrix-vector products compete with MKL's solve threads for the
-    cores; on two cores this made each solve about 2x slower (benchmarks/README.md).  The
-    vector-at-a-time BLAS work there is bound by memory bandwidth, so one thread loses little."""
+    threadpoolctl is installed.  Between the PARDISO solves of a Lanczos loop, OpenBLAS threads
+    left spinning after numpy's products compete with MKL's solve threads for the cores; on
+    two cores this made each solve about 2x slower (benchmarks/README.md).  The BLAS work left
+    to numpy there is small or bound by memory bandwidth, so one thread loses little.
+    (threadpoolctl counts MKL as a BLAS too; ``threadpool_limits(1, user_api="blas")`` would
+    hold the solves to one thread as well.)"""
     try:
         from threadpoolctl import ThreadpoolController
     except ImportError:
