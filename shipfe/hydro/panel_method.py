@@ -40,7 +40,9 @@ nodes in the same way (``shipfe.hydro.added_mass``).
 
 Cost: one dense N x N matrix, its LU and N x N influence blocks built by rows, so N up to a
 few thousand panels (2,878 for the example tanker: about 3 s on two cores); ``MAX_PANELS``
-caps it.
+caps it.  A panel set that is its own mirror image in y = 0 (a half model's hull mirrored)
+is solved as two N/2 systems, one per symmetry class, with the same result (1.8x faster on
+a 1,128-panel spheroid).
 """
 from __future__ import annotations
 
@@ -203,14 +205,15 @@ def _solid_angle(R1, R2, R3) -> np.ndarray:
 
 class _Influence:
     """Rows of the single-layer (int dA / r) and double-layer (solid angle) influence
-    matrices of the panels and their images."""
+    matrices at the centroids of ``panels`` from copies of the same panels: ``copies`` is a
+    list of (vertices (N, 3, 3), sign, direct), the vertices wound so that each copy's normal
+    is the reflected one; ``direct`` marks the panels themselves (their own terms are special)."""
 
-    def __init__(self, panels: WettedPanels, far: float, near: float) -> None:
+    def __init__(self, panels: WettedPanels, far: float, near: float, copies) -> None:
         self.p = panels
         v = panels.vertices
         self.diam = np.max(np.linalg.norm(v - np.roll(v, 1, axis=1), axis=2), axis=1)
-        vm = panels.mirrored(v)[:, ::-1]        # the image, wound so its normal is the mirrored one
-        self.src = [(v, panels.centroids, 1.0), (vm, vm.mean(axis=1), -1.0)]
+        self.src = [(verts, verts.mean(axis=1), float(sign), bool(direct)) for verts, sign, direct in copies]
         self.far, self.near = far, near
         self.self_S = _self_potential(v, panels.centroids)
 
@@ -224,20 +227,20 @@ class _Influence:
         S = np.zeros((len(rows), P.n_panels))
         W = np.zeros_like(S)
         own = np.arange(len(rows))
-        for verts, cent, sign in self.src:
+        for verts, cent, sign, direct in self.src:
             dx, dy, dz = (c[:, None, k] - cent[None, :, k] for k in range(3))
             r = np.sqrt(dx * dx + dy * dy + dz * dz)
             with np.errstate(divide="ignore", invalid="ignore"):
                 S += sign * a / r
             R = [tuple(verts[None, :, v, k] - c[:, None, k] for k in range(3)) for v in range(3)]
             om = _solid_angle(*R)
-            if sign > 0:
+            if direct:
                 om[own, rows] = 0.0
             W -= sign * om / (4 * np.pi)   # the formula is positive seen against the normal
             ratio = r / self.diam[None, :]
             for level, lo, hi in ((4, 0.0, self.near), (2, self.near, self.far)):
                 mi, nj = np.nonzero((ratio < hi) & (ratio >= lo))
-                if sign > 0:
+                if direct:
                     keep = rows[mi] != nj
                     mi, nj = mi[keep], nj[keep]
                 if len(mi) == 0:
@@ -248,9 +251,31 @@ class _Influence:
                     qk = verts[nj, :, k] @ bary.T                       # (pairs, sub)
                     rr2 = rr2 + (c[mi, k][:, None] - qk) ** 2
                 S[mi, nj] += sign * a[nj] * ((1.0 / np.sqrt(rr2)) @ w - 1.0 / r[mi, nj])
-            if sign > 0:
+            if direct:
                 S[own, rows] = self.self_S[rows]
         return S, W
+
+
+def _mirror_in_y(v: np.ndarray) -> np.ndarray:
+    return v * np.array([1.0, -1.0, 1.0])
+
+
+def _mirror_pairs(panels: WettedPanels) -> tuple[np.ndarray, np.ndarray] | None:
+    """(port, starboard) indices pairing every panel with its mirror image in y = 0, or None
+    where the panels are not a symmetric set (a panel on the centreline, or one without a
+    mirror to 1e-6 of the surface's size)."""
+    c = panels.centroids
+    tol = 1e-6 * max(float(np.ptp(panels.vertices.reshape(-1, 3), axis=0).max()), 1e-30)
+    port = np.flatnonzero(c[:, 1] > tol)
+    stbd = np.flatnonzero(c[:, 1] < -tol)
+    if len(port) != len(stbd) or 2 * len(port) != panels.n_panels:
+        return None
+    kp = np.round(c[port] / tol).astype(np.int64)
+    ks = np.round(_mirror_in_y(c[stbd]) / tol).astype(np.int64)
+    op, os_ = np.lexsort(kp.T[::-1]), np.lexsort(ks.T[::-1])
+    if not np.array_equal(kp[op], ks[os_]):
+        return None
+    return port[op], stbd[os_]
 
 
 @dataclass
@@ -291,30 +316,70 @@ def _generalized_normals(panels: WettedPanels, ref: np.ndarray) -> np.ndarray:
     return np.hstack([n, np.cross(panels.centroids - ref, n)])
 
 
+def _assemble(inf: _Influence, vn: np.ndarray, chunk: int, diagonal: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    """A = diagonal I - W and the right-hand sides -(1/4 pi) S v_n, row block by row block
+    (S itself is not kept)."""
+    N = len(vn)
+    A = np.empty((N, N))
+    rhs = np.empty(vn.shape)
+    for start in range(0, N, chunk):
+        rows = np.arange(start, min(N, start + chunk))
+        S, W = inf.rows(rows)
+        A[rows] = -W
+        A[rows, rows] += diagonal
+        rhs[rows] = -(S @ vn) / (4 * np.pi)
+    return A, rhs
+
+
+def _solve(A: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    lu = sla.lu_factor(A, overwrite_a=True, check_finite=False)
+    return sla.lu_solve(lu, rhs, check_finite=False)
+
+
 def panel_added_mass(panels: WettedPanels, *, rho: float = RHO_SEAWATER, reference=None,
-                     far: float = 4.0, near: float = 1.5, chunk: int = 256) -> PanelAddedMass:
+                     far: float = 4.0, near: float = 1.5, chunk: int = 256,
+                     symmetry: bool = True) -> PanelAddedMass:
     """Infinite-frequency (phi = 0) added mass of the wetted surface; see the module docstring.
 
     ``reference``: the point for the rotational terms (default: the waterplane point).
     ``far`` / ``near``: distances in panel diameters below which the source panel is
-    integrated over 4^2 / 4^4 sub-triangles instead of at its centroid."""
+    integrated over 4^2 / 4^4 sub-triangles instead of at its centroid.  ``symmetry``: where
+    the panels are symmetric about y = 0 (and the reference point is on it), solve the two
+    symmetry classes as half-size systems: the same answer to round-off, with half the
+    influence work and a quarter of the LU."""
     N = panels.n_panels
     if N > MAX_PANELS:
         raise ModelError(f"panel method: {N} panels is more than the {MAX_PANELS} this dense solver takes "
                          f"(a {N} x {N} matrix and its LU); use a coarser panel mesh")
     ref = panels.plane_point if reference is None else np.asarray(reference, dtype=float)
-    inf = _Influence(panels, far, near)
     nk = _generalized_normals(panels, ref)
-    A = np.empty((N, N))
-    rhs = np.empty((N, 6))
-    for s in range(0, N, chunk):
-        rows = np.arange(s, min(N, s + chunk))
-        S, W = inf.rows(rows)
-        A[rows] = -W
-        A[rows, rows] += 0.5     # (1/2 I - W) phi = -(1/4 pi) S v_n
-        rhs[rows] = -(S @ nk) / (4 * np.pi)
-    lu = sla.lu_factor(A, overwrite_a=True, check_finite=False)
-    phi = sla.lu_solve(lu, rhs, check_finite=False)
+    pairs = _mirror_pairs(panels) if symmetry and abs(ref[1]) <= 1e-9 * max(1.0, float(np.abs(ref).max())) else None
+    H = None
+    if pairs is not None:
+        port, stbd = pairs
+        H = WettedPanels(panels.vertices[port], panels.plane_point, panels.plane_normal)
+        if H.n_panels != len(port):
+            H = None
+    if H is None:
+        images = panels.mirrored(panels.vertices)[:, ::-1]   # each reflection reverses the winding
+        inf = _Influence(panels, far, near, [(panels.vertices, 1.0, True), (images, -1.0, False)])
+        A, rhs = _assemble(inf, nk, chunk)
+        phi = _solve(A, rhs)
+    else:
+        # the port half H and its starboard mirror: the symmetric motions (surge, heave, pitch)
+        # have phi(mirror) = phi, the antisymmetric ones (sway, roll, yaw) phi(mirror) = -phi,
+        # so each class is an N/2 system with the mirror's influence added or subtracted
+        own = [(H.vertices, 1.0, True), (H.mirrored(H.vertices)[:, ::-1], -1.0, False)]
+        ym = _mirror_in_y(H.vertices)[:, ::-1]
+        other = [(ym, 1.0, False), (H.mirrored(ym)[:, ::-1], -1.0, False)]
+        nk_h = nk[port]
+        A_own, rhs_own = _assemble(_Influence(H, far, near, own), nk_h, chunk)
+        A_oth, rhs_oth = _assemble(_Influence(H, far, near, other), nk_h, chunk, diagonal=0.0)
+        phi = np.empty((N, 6))
+        for cols, parity in (([0, 2, 4], 1.0), ([1, 3, 5], -1.0)):
+            ph = _solve(A_own + parity * A_oth, (rhs_own + parity * rhs_oth)[:, cols])
+            phi[np.ix_(port, cols)] = ph
+            phi[np.ix_(stbd, cols)] = parity * ph
     Am = -rho * (nk * panels.areas[:, None]).T @ phi
     if not np.all(np.isfinite(Am)):
         raise ModelError("panel method: the added-mass matrix is not finite (degenerate or overlapping panels?)")

@@ -129,3 +129,24 @@ def test_hull_triangles_from_shell_elements_are_wound_outwards():
     assert half.matrix[2, 2] == pytest.approx(ref.matrix[2, 2], rel=1e-4)
     with pytest.raises(ModelError, match="do not exist"):
         model_hull_triangles(m, "nope")
+
+
+def test_mirror_symmetric_panels_solve_as_two_half_systems():
+    """A panel set that is its own mirror image in y = 0 is solved as two N/2 systems (the
+    symmetric and the antisymmetric motions): the same matrix and potentials as the full
+    solve, to round-off; a set that is not symmetric (triangulated quads with one diagonal
+    direction) takes the full solve."""
+    from shipfe.hydro.panel_method import _mirror_pairs
+
+    tri = spheroid(6.0, 1.0, 36, 16)
+    port = tri[np.all(tri[:, :, 1] >= -1e-12, axis=1)]
+    sym = np.concatenate([port, (port * [1.0, -1.0, 1.0])[:, ::-1]])
+    P = wetted_panels(sym, [0, 0, 0.0], UP)
+    assert _mirror_pairs(P) is not None
+    assert _mirror_pairs(wetted_panels(tri, [0, 0, 0.0], UP)) is None
+    full = panel_added_mass(P, symmetry=False)
+    half = panel_added_mass(P)
+    np.testing.assert_allclose(half.matrix, full.matrix, rtol=1e-10, atol=1e-10 * full.matrix[2, 2])
+    np.testing.assert_allclose(half.potential, full.potential, rtol=1e-9, atol=1e-12)
+    # the cross terms between the classes vanish (heave-sway, pitch-roll, ...)
+    assert abs(half.matrix[1, 2]) < 1e-10 * half.matrix[2, 2]
