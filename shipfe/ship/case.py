@@ -29,6 +29,8 @@ modes with labels and a Table-V-like frequency table.
     panel_size = 5.0              # m, panels of the 3D method on a generator hull
     panel_element_set = "hull_shell"  # imported models: the shell set(s) (a name or a list)
                                   # whose elements are the panels; closed below the waterline
+    panel_mesh = "hull.stl"       # or a separate panel mesh of the hull (any surface meshio
+                                  # reads, metres, ship axes), e.g. coarser than the FE mesh
     j_vertical = "none"           # none | townsin | lewis | number
     j_horizontal = "none"
 
@@ -67,7 +69,7 @@ from .wet import ship_modal_analysis
 _MODEL_KEYS = {"generator", "file", "sections", "element_size", "half", "symmetry", "hull_element_set", "params",
                "hull", "name"}
 _HYDRO_KEYS = {"draught", "trim", "rho", "buoyancy", "added_mass", "j_vertical", "j_horizontal", "bar_length",
-               "n_terms", "j_nodes", "panel_size", "panel_element_set"}
+               "n_terms", "j_nodes", "panel_size", "panel_element_set", "panel_mesh"}
 
 
 @dataclass
@@ -265,9 +267,11 @@ def run_case(data: dict | str | Path, *, n_modes: int | None = None, f_range=Non
                 return _h.section_offsets(x, zw)
         panels = None
         if am_kind == "panel":
+            mesh_file = hcfg.get("panel_mesh")
             panels = _hull_panels(tm, model, hcfg.get("panel_element_set", hull_set), hs,
                                   float(hcfg.get("panel_size", 5.0)), path,
-                                  draught, float(hcfg.get("trim", 0.0)), L, x_mid, st.symmetry_factor < 1.0)
+                                  draught, float(hcfg.get("trim", 0.0)), L, x_mid, st.symmetry_factor < 1.0,
+                                  None if mesh_file is None else base_dir / mesh_file)
         am = lumped_added_mass(model, st, method=am_kind, panels=panels, j_vertical=hcfg.get("j_vertical", "none"),
                                j_horizontal=hcfg.get("j_horizontal", "none"), n_nodes_j=int(hcfg.get("j_nodes", 2)),
                                length=L, rho=rho, offsets=offsets, breadth=breadth,
@@ -325,10 +329,11 @@ def run_case(data: dict | str | Path, *, n_modes: int | None = None, f_range=Non
 
 
 def _hull_panels(tm, model: Model, hull_set, hs, panel_size: float, path, draught, trim: float, L: float,
-                 x_mid: float, half: bool):
-    """Wetted panels for the 3D added mass: from the generator's hull surface at about
-    ``panel_size`` metres, or from the hull shell elements of an imported model (mirrored in
-    y = 0 for a half model), cut at the waterplane."""
+                 x_mid: float, half: bool, mesh_file: Path | None = None):
+    """Wetted panels for the 3D added mass, cut at the waterplane: from ``mesh_file`` (a
+    surface mesh of the whole hull) where given, else from the generator's hull surface at
+    about ``panel_size`` metres, else from the hull shell elements of an imported model
+    (mirrored in y = 0 for a half model)."""
     from ..hydro.hydrostatics import _plane
     from ..hydro.panel_method import model_hull_triangles, wetted_panels
 
@@ -338,6 +343,13 @@ def _hull_panels(tm, model: Model, hull_set, hs, panel_size: float, path, draugh
         n_p, p0 = _plane(hs.draught, hs.trim, hs.L, hs.x_mid)
     else:
         n_p, p0 = _plane(float(draught), trim, L, x_mid)
+    if mesh_file is not None:
+        from ..model.io.meshio_io import read_surface_triangles
+
+        try:
+            return wetted_panels(read_surface_triangles(mesh_file), p0, n_p)
+        except ModelError as e:
+            raise _err(path, f"panel mesh {mesh_file}: {e}", "hydro.panel_mesh") from None
     if tm is not None:
         h = tm.hull
         n_x = int(np.ceil((h.x_stem - h.x_transom) / panel_size)) + 1

@@ -64,3 +64,31 @@ def test_imported_deck_uses_its_shell_elements_as_panels(tmp_path):
     case["hydro"]["panel_element_set"] = "open"
     with pytest.raises(InputFormatError, match="panel_element_set.*open below the waterline"):
         run_case(case, build_only=True, base_dir=tmp_path)
+
+
+def test_separate_panel_mesh_file(tmp_path):
+    """``panel_mesh``: the panels come from a surface mesh file (here an STL of the same
+    barge, closed at the deck), not from the FE elements; a missing file is an error."""
+    import trimesh
+
+    m, _ = barge_model()
+    deck = tmp_path / "barge.inp"
+    write_inp(m, deck)
+    box = trimesh.creation.box(extents=[20.0, 6.0, 4.0])
+    box.apply_translation([10.0, 0.0, 2.0])
+    box = box.subdivide().subdivide().subdivide()      # the FE barge's own triangles, with a deck
+    box.export(tmp_path / "hull.stl")
+    case = {"model": {"file": str(deck), "hull_element_set": "hull_shell"},
+            "hydro": {"draught": 2.5, "added_mass": "panel", "panel_mesh": "hull.stl"}}
+    res = run_case(case, build_only=True, base_dir=tmp_path)
+    tri = np.asarray(box.vertices)[np.asarray(box.faces)]
+    direct = panel_added_mass(wetted_panels(tri, [10, 0, 2.5], [0, 0, 1]))
+    assert res.added_mass.info["n_panels"] == direct.panels.n_panels
+    assert res.added_mass.totals()["z"] == pytest.approx(direct.matrix[2, 2], rel=1e-9)
+    # the barge's FE elements are the same triangles below the water (the STL's deck is dry):
+    # the same added mass, to the STL's single-precision coordinates
+    fe = run_case({**case, "hydro": {"draught": 2.5, "added_mass": "panel"}}, build_only=True, base_dir=tmp_path)
+    assert res.added_mass.totals()["z"] == pytest.approx(fe.added_mass.totals()["z"], rel=1e-5)
+    case["hydro"]["panel_mesh"] = "missing.stl"
+    with pytest.raises(InputFormatError, match="not found"):
+        run_case(case, build_only=True, base_dir=tmp_path)

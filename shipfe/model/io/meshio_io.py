@@ -125,6 +125,27 @@ def read_mesh_cells(path: Union[str, os.PathLike], tag_array: str | None = None)
     return MeshCells(path, points, conn_m, eids, sets)
 
 
+def read_surface_triangles(path: Union[str, os.PathLike]) -> np.ndarray:
+    """The triangles and quads (split in two) of any surface mesh meshio reads (STL, OBJ,
+    VTK/VTU, Gmsh, ...), as an (n, 3, 3) array of vertex coordinates in the file's units: a
+    panel mesh of the hull for the 3D added mass.  Other cell types are ignored; a file with
+    no surface cells is an error."""
+    cells = read_mesh_cells(path)
+    tris = []
+    if "triangle" in cells.conn:
+        tris.append(cells.conn["triangle"])
+    if "quad" in cells.conn:
+        q = cells.conn["quad"]
+        tris += [q[:, [0, 1, 2]], q[:, [0, 2, 3]]]
+    if not tris:
+        raise InputFormatError(f"no triangle or quad cells (found: {', '.join(cells.conn) or 'none'}); a panel mesh "
+                               "needs a surface", path=str(path))
+    t = np.vstack(tris)
+    if t.max() >= len(cells.points) or t.min() < 0:
+        raise InputFormatError("cell connectivity points outside the point list", path=str(path))
+    return cells.points[t]
+
+
 def read_mesh(path: Union[str, os.PathLike]) -> Model:
     """Registry entry for bare meshes: use the case file ``<stem>.sections.toml`` next to the
     mesh, or say which cell sets the mesh has and how to assign sections to them."""
