@@ -215,7 +215,7 @@ class _Influence:
         self.diam = np.max(np.linalg.norm(v - np.roll(v, 1, axis=1), axis=2), axis=1)
         self.src = [(verts, verts.mean(axis=1), float(sign), bool(direct)) for verts, sign, direct in copies]
         self.far, self.near = far, near
-        self.self_S = _self_potential(v, panels.centroids)
+        self.self_S = _self_potential(v, panels.centroids) if any(d for _, _, d in copies) else None
 
     def rows(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """S (m, N) = sum_copies sign int dA / r and W (m, N) = sum_copies sign Omega / (4 pi),
