@@ -357,6 +357,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
 
     extra = max(3, n_want // 10)
     t1 = time.perf_counter()
+    fac = None
     if n <= DENSE_LIMIT or n_want + extra >= n - 1:
         lam, X = _dense_modes(K, M, -hz_to_lambda(shift_hz))
         if lower is not None:
@@ -364,7 +365,11 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             lam, X = lam[sel], X[:, sel]
         used = "dense"
     else:
-        fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None))
+        # for the first n modes the Sturm check refactors these factors' pattern at its bound
+        reuse = f_range is None and sturm and backend == "pardiso"
+        fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None),
+                        sturm_reuse=reuse)
+        release = fac.release_factors if reuse else fac.free
         timings["factorization_s"] = time.perf_counter() - t1
         k = min(n_want + extra, n - 2)
         use_block = method == "block" or (method == "auto" and (k >= BLOCK_FROM_MODES or n >= BLOCK_FROM_DOFS))
@@ -378,7 +383,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # its idle threads do not spin on the cores MKL is using
             with single_threaded_blas() if Mop.uses_mkl else contextlib.nullcontext():
                 theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
-                fac.free()                           # before the Rayleigh-Ritz: less peak memory
+                release()                            # before the Rayleigh-Ritz: less peak memory
                 lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
@@ -391,7 +396,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             except spla.ArpackNoConvergence as err:
                 raise SolverError(f"Lanczos did not converge for {k} modes ({len(err.eigenvalues)} converged); "
                                   "try fewer modes or a range") from None
-        fac.free()
+        release()
         order = np.argsort(lam)
         lam, X = lam[order], X[:, order]
         used = backend
@@ -422,11 +427,13 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                                                   "ask for a frequency range instead")
         else:
             bound, n_below = gap
-            count = count_below(K, M, bound, backend)
+            count = count_below(K, M, bound, backend, reuse=fac)
             status = "passed" if count == n_below else ("failed" if count >= 0 else "not run")
             check = SturmCheck(status, float(lambda_to_hz(bound)), None, count, n_below,
                                f"{count} eigenvalues below {float(lambda_to_hz(bound)):.6g} Hz by the inertia of "
                                f"K - lambda M, {n_below} computed")
+    if fac is not None:
+        fac.free()
     timings["sturm_s"] = timings.get("sturm_s", 0.0) + time.perf_counter() - t2
     timings["total_s"] = time.perf_counter() - t0
     return EigenResult(lam_ret, X_ret, residuals, orth, check, sigma, used, timings)

@@ -328,18 +328,46 @@ class PardisoFactorization(Factorization):
 
     def __init__(self, A: sp.spmatrix, positive_definite: bool = False,
                  iparm: dict[int, int] | None = None) -> None:
-        U = upper_triangle(A)
-        # PARDISO needs every diagonal entry present in the structure
-        missing = np.flatnonzero(U.diagonal() == 0)
-        if len(missing):
-            U = (U + sp.csr_matrix((np.zeros(len(missing)), (missing, missing)), shape=U.shape)).tocsr()
-            U.sort_indices()
+        U = self._upper(A)
         self.n = U.shape[0]
         self.mtype = 2 if positive_definite else -2
         self._h = PardisoHandle(U.indptr, U.indices, U.data, self.mtype, iparm)
         self._h.call(12, allow=(-4,) if self.mtype == 2 else ())
         if self.mtype == 2 and self._h.error == -4:
             raise SolverError("matrix is not positive definite")
+
+    @staticmethod
+    def _upper(A: sp.spmatrix) -> sp.csr_matrix:
+        """The upper triangle with every diagonal entry in the structure (PARDISO needs them)."""
+        U = upper_triangle(A)
+        missing = np.flatnonzero(U.diagonal() == 0)
+        if len(missing):
+            U = (U + sp.csr_matrix((np.zeros(len(missing)), (missing, missing)), shape=U.shape)).tocsr()
+            U.sort_indices()
+        return U
+
+    def release_factors(self) -> None:
+        """Free the numerical factors (PARDISO phase 0) but keep the ordering and the symbolic
+        analysis, so that :meth:`refactor` can factor another matrix of the same pattern."""
+        if self._h._pt.any() and not getattr(self, "_released", False):
+            self._h.call(0)
+            self._released = True
+
+    def refactor(self, A: sp.spmatrix) -> bool:
+        """Factor ``A`` in place of the current matrix, reusing the analysis (numerical phase
+        only), where A has the same sparsity pattern and the factorization is LDL^T (mtype -2);
+        False (and nothing changed) otherwise."""
+        if self.mtype != -2 or not self._h._pt.any():
+            return False
+        U = self._upper(A)
+        h = self._h
+        if (U.shape[0] != self.n or len(U.indices) != len(h._ja) or not np.array_equal(U.indptr, h._ia)
+                or not np.array_equal(U.indices, h._ja)):
+            return False
+        h.a[:] = U.data
+        h.call(22)
+        self._released = False
+        return True
 
     def solve(self, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         x = self._h.call(33, b, out=out)
@@ -452,15 +480,26 @@ ORDERING_FOR_INERTIA = 0
 #: residual; benchmarks/README.md).  It needs a nested-dissection ordering.
 IPARM_FOR_SOLVES = {1: ORDERING_FOR_SOLVES, 23: 1}
 IPARM_FOR_INERTIA = {1: ORDERING_FOR_INERTIA}
+#: iparm for the Lanczos factors of a "first n modes" solve, whose analysis the Sturm check then
+#: reuses (numerical refactorization only): AMD.  With MKL on both cores its factors solve as fast
+#: as the nested-dissection two-level ones in the block Lanczos (2.4-2.8 s against 2.4-2.9 s at
+#: 111k DOF, 30.5 against 29.6 s at 1M), factor in about 55 % of the time, and the Sturm
+#: check then costs 0.25 s instead of 0.6 s at 111k (benchmarks/README.md).
+IPARM_FOR_REUSE = {1: ORDERING_FOR_INERTIA}
 
 
 def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = False,
-              for_inertia_only: bool = False) -> Factorization:
+              for_inertia_only: bool = False, sturm_reuse: bool = False) -> Factorization:
     """Factor symmetric A with the chosen backend (``auto``: the fastest one installed).
-    ``for_inertia_only``: the factors will not be solved with, only counted (Sturm check)."""
+    ``for_inertia_only``: the factors will not be solved with, only counted (Sturm check).
+    ``sturm_reuse``: the factors are solved with and their analysis is then reused for a Sturm
+    count of the same pattern (:func:`count_below` with ``reuse``); with PARDISO that is an
+    LDL^T with AMD ordering (``IPARM_FOR_REUSE``), whatever ``positive_definite`` says."""
     if backend == "auto":
         backend = default_backend()
     if backend == "pardiso":
+        if sturm_reuse:
+            return PardisoFactorization(A, positive_definite=False, iparm=IPARM_FOR_REUSE)
         return PardisoFactorization(A, positive_definite=positive_definite,
                                     iparm=IPARM_FOR_INERTIA if for_inertia_only else IPARM_FOR_SOLVES)
     if backend == "mumps":
@@ -481,10 +520,17 @@ def shifted_matrix(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> sp.csr_matri
     return (K - sigma * M).tocsr()
 
 
-def count_below(K: sp.spmatrix, M: sp.spmatrix, lam: float, backend: str = "auto") -> int:
+def count_below(K: sp.spmatrix, M: sp.spmatrix, lam: float, backend: str = "auto",
+                reuse: Factorization | None = None) -> int:
     """Number of eigenvalues of K x = lambda M x below ``lam``: the negative pivots of K - lam M
-    (Sylvester's law of inertia; the Sturm-sequence property)."""
+    (Sylvester's law of inertia; the Sturm-sequence property).  ``reuse``: a PARDISO LDL^T
+    factorization of a matrix of the same pattern (K - sigma M) whose analysis is kept: only
+    the numerical factorization is redone, in its place (it is freed afterwards)."""
     A = shifted_matrix(K, M, lam)
+    if isinstance(reuse, PardisoFactorization) and reuse.refactor(A):
+        inertia = reuse.inertia()
+        reuse.free()
+        return inertia.negative
     f = factorize(A, backend=backend, for_inertia_only=True)
     inertia = f.inertia()
     if inertia is None and f.backend != "superlu":

@@ -57,8 +57,28 @@ def test_interval_returns_every_mode(backend, top, block):
     assert r.sturm.status == "passed" and r.sturm.expected == top - 21
 
 
-def test_sturm_check_detects_a_missed_mode(monkeypatch):
-    """Drop one eigenpair from the Lanczos output: the inertia count must expose it."""
+@pytest.mark.skipif(not pardiso_available(), reason="needs MKL PARDISO")
+def test_sturm_count_reuses_the_lanczos_analysis():
+    """count_below(..., reuse=fac) refactors the Lanczos factors' pattern at the bound (LDL^T,
+    the analysis kept) and counts exactly as a fresh factorization does; factors it cannot
+    reuse (Cholesky, another pattern) leave it to a fresh factorization."""
+    K, M, lam = pencil()
+    sigma = -1.0
+    for mu in (lam[0] * 0.5, lam[10] * 1.0001, lam[300] * 0.9999 + lam[301] * 0.0001):
+        fac = factorize((K - sigma * M).tocsr(), backend="pardiso", sturm_reuse=True)
+        fac.release_factors()
+        assert count_below(K, M, mu, "pardiso", reuse=fac) == int(np.sum(lam < mu))
+    chol = factorize((K - sigma * M).tocsr(), backend="pardiso", positive_definite=True)
+    assert not chol.refactor((K - lam[5] * M).tocsr())
+    assert count_below(K, M, lam[10] * 1.0001, "pardiso", reuse=chol) == 11
+    other = factorize(sp.eye(K.shape[0], format="csr"), backend="pardiso", sturm_reuse=True)
+    assert not other.refactor((K - lam[5] * M).tocsr())
+
+
+@pytest.mark.parametrize("backend", ["superlu"] + (["pardiso"] if pardiso_available() else []))
+def test_sturm_check_detects_a_missed_mode(monkeypatch, backend):
+    """Drop one eigenpair from the Lanczos output: the inertia count must expose it (with
+    PARDISO through the refactorization of the Lanczos factors' analysis)."""
     K, M, lam = pencil()
     real_eigsh = eigen_mod.spla.eigsh
 
@@ -69,7 +89,7 @@ def test_sturm_check_detects_a_missed_mode(monkeypatch):
         return w[keep], v[:, keep]
 
     monkeypatch.setattr(eigen_mod.spla, "eigsh", lossy_eigsh)
-    r = solve_modes(K, M, n_modes=10, backend="superlu")
+    r = solve_modes(K, M, n_modes=10, backend=backend, method="arpack")
     assert r.sturm.status == "failed"
     assert r.sturm.expected == r.sturm.found + 1
 
