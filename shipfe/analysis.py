@@ -80,8 +80,9 @@ def _mode_rows(system: AssembledSystem, eigen: EigenResult) -> list[ModeRow]:
     rows = []
     trans = dof_type < 3
     max_t = np.max(np.abs(np.where(trans[:, None], phi, 0.0)), axis=0)
+    by_type = np.stack([energy[dof_type == d].sum(axis=0) for d in range(len(DOF_NAMES))])   # (6, modes)
     for j in range(len(eigen)):
-        e = {name: float(energy[dof_type == d, j].sum()) for d, name in enumerate(DOF_NAMES)}
+        e = {name: float(by_type[d, j]) for d, name in enumerate(DOF_NAMES)}
         dominant = max(e, key=e.get)
         gm = 1.0 / max_t[j] ** 2 if max_t[j] > 0 else float("inf")
         rows.append(ModeRow(j + 1, float(eigen.frequencies_hz[j]), float(gm), float(eigen.residuals[j]), dominant, e))

@@ -28,6 +28,15 @@ FOOT: float = 0.3048                    # m
 MIL: float = 2.54e-5                    # m (one thousandth of an inch)
 LBF: float = 4.4482216152605            # N
 LBF_S2_PER_IN: float = LBF / INCH       # kg (the US mass unit of in-lbf-s decks)
+
+#: consistent unit systems of input decks: name -> (metres per length unit, newtons per force
+#: unit); time in s, mass unit = force s^2 / length
+UNIT_SYSTEMS: dict[str, tuple[float, float]] = {
+    "si": (1.0, 1.0),            # m, N, kg, s, Pa
+    "mm-N-t": (1e-3, 1.0),       # mm, N, tonne, s, MPa
+    "in-lbf-s": (INCH, LBF),     # inch, lbf, lbf s^2/in, s, psi
+    "ft-lbf-s": (FOOT, LBF),     # foot, lbf, slug, s
+}
 PSI: float = LBF / INCH**2              # Pa
 LONG_TON: float = 1016.0469088          # kg
 LONG_TON_FORCE: float = LONG_TON * GRAVITY  # N

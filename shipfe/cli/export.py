@@ -14,7 +14,7 @@ _NASTRAN = (".bdf", ".dat", ".nas")
 
 
 def _model_args(p: argparse.ArgumentParser) -> None:
-    from ..model.io.nastran import UNIT_SYSTEMS
+    from ..conventions import UNIT_SYSTEMS
 
     p.add_argument("model", type=Path, help="model file (.inp, .bdf/.dat/.nas, .sections.toml, ...)")
     p.add_argument("--units", choices=tuple(UNIT_SYSTEMS), default="si",

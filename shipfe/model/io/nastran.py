@@ -61,19 +61,10 @@ from typing import Iterable, Union
 
 import numpy as np
 
-from ...conventions import FOOT, INCH, LBF
+from ...conventions import UNIT_SYSTEMS
 from ...errors import IgnoredInputWarning, InputFormatError, ShipfeWarning
 from ..model import GROUND, Model
 from ..properties import BarSection, BeamSection, Material, ShellSection
-
-#: consistent unit systems: name -> (metres per length unit, newtons per force unit); time in s,
-#: mass unit = force s^2 / length
-UNIT_SYSTEMS: dict[str, tuple[float, float]] = {
-    "si": (1.0, 1.0),            # m, N, kg, s, Pa
-    "mm-N-t": (1e-3, 1.0),       # mm, N, tonne, s, MPa
-    "in-lbf-s": (INCH, LBF),     # inch, lbf, lbf s^2/in, s, psi
-    "ft-lbf-s": (FOOT, LBF),     # foot, lbf, slug, s
-}
 
 
 class MassScaledWarning(ShipfeWarning):
