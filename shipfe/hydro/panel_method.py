@@ -124,7 +124,12 @@ def wetted_panels(triangles: np.ndarray, plane_point, plane_normal, *, orient: b
     from .hydrostatics import _clip_below
 
     tri = np.asarray(triangles, dtype=float)
+    if tri.ndim != 3 or tri.shape[1:] != (3, 3) or len(tri) == 0:
+        raise ModelError(f"panel method: the hull surface must be a non-empty (N, 3, 3) array of triangles, "
+                         f"got shape {tri.shape}")
     n_p = np.asarray(plane_normal, dtype=float)
+    if n_p.shape != (3,) or not np.linalg.norm(n_p) > 0:
+        raise ModelError(f"panel method: the waterplane normal must be a non-zero 3-vector, got {plane_normal!r}")
     n_p = n_p / np.linalg.norm(n_p)
     p0 = np.asarray(plane_point, dtype=float)
     d = (tri - p0) @ n_p

@@ -106,6 +106,10 @@ def test_orientation_closure_and_size_are_checked():
         wetted_panels(open_below, [0, 0, 0.0], UP)
     with pytest.raises(ModelError, match="no part of the hull"):
         wetted_panels(tri, [0, 0, -5.0], UP)
+    with pytest.raises(ModelError, match=r"\(N, 3, 3\) array"):
+        wetted_panels(tri[:, :2], [0, 0, 0.0], UP)
+    with pytest.raises(ModelError, match="non-zero 3-vector"):
+        wetted_panels(tri, [0, 0, 0.0], [0, 0, 0])
     big = np.repeat(tri[:1], MAX_PANELS + 1, axis=0) + np.arange(MAX_PANELS + 1)[:, None, None] * 3.0
     with pytest.raises(ModelError, match="coarser panel mesh"):
         panel_added_mass(WettedPanels(big, [0, 0, 10.0], UP))
