@@ -49,8 +49,7 @@ def run(size: float, n_modes: int, method: str = "panel", panel_size: float = 5.
     panels = None
     if method == "panel":
         n_p, p0 = _plane(h.draught, h.trim, h.L, h.x_mid)
-        ps = hull.surface(int(-(-(hull.x_stem - hull.x_transom) // panel_size)) + 1,
-                          int(-(-(hull.B / 2 + hull.D) // panel_size)) + 1)
+        ps = hull.panel_surface(panel_size)
         panels = wetted_panels(ps.vertices[ps.faces], p0, n_p)
     am = lumped_added_mass(tm.model, st, method=method, offsets=lambda x, zw: hull.section_offsets(x, zw), breadth=B,
                            length=hull.L, panels=panels)

@@ -351,10 +351,7 @@ def _hull_panels(tm, model: Model, hull_set, hs, panel_size: float, path, draugh
         except ModelError as e:
             raise _err(path, f"panel mesh {mesh_file}: {e}", "hydro.panel_mesh") from None
     if tm is not None:
-        h = tm.hull
-        n_x = int(np.ceil((h.x_stem - h.x_transom) / panel_size)) + 1
-        n_girth = int(np.ceil((h.B / 2 + h.D) / panel_size)) + 1
-        surf = h.surface(n_x, n_girth)
+        surf = tm.hull.panel_surface(panel_size)
         tri = np.asarray(surf.vertices)[np.asarray(surf.faces)]
     else:
         try:

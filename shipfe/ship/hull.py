@@ -166,6 +166,13 @@ class HullForm:
         X = np.repeat(xs[:, None], Y.shape[1], 1)
         return X, Y, Z
 
+    def panel_surface(self, panel_size: float):
+        """The closed hull surface with triangles of about ``panel_size`` metres (stations along
+        the length, points round the half girth B/2 + D): the panel mesh of the 3D added mass."""
+        n_x = int(np.ceil((self.x_stem - self.x_transom) / panel_size)) + 1
+        n_girth = int(np.ceil((self.B / 2 + self.D) / panel_size)) + 1
+        return self.surface(n_x, n_girth)
+
     def surface(self, n_x: int = 200, n_girth: int = 48):
         """Closed, outward-oriented triangulated hull (shell + flat deck + end caps) as a
         ``trimesh.Trimesh``."""

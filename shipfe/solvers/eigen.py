@@ -396,7 +396,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             except spla.ArpackNoConvergence as err:
                 raise SolverError(f"Lanczos did not converge for {k} modes ({len(err.eigenvalues)} converged); "
                                   "try fewer modes or a range") from None
-        release()
+            release()
         order = np.argsort(lam)
         lam, X = lam[order], X[:, order]
         used = backend

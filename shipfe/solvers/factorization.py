@@ -3,8 +3,8 @@ negative pivots) that the Sturm-sequence check needs.
 
 Backends:
 
-* ``pardiso``: Intel MKL PARDISO (through the ``mkl`` wheel; the library is located with
-  pypardiso's finder).  Multi-threaded supernodal LDL^T / Cholesky with METIS ordering;
+* ``pardiso``: Intel MKL PARDISO (through the ``mkl`` wheel; the library is looked for next to
+  Python, else with pypardiso's finder).  Multi-threaded supernodal LDL^T / Cholesky with METIS ordering;
   the fastest here by an order of magnitude.  Inertia from iparm(22)/iparm(23).
 * ``mumps``: sequential MUMPS (the system's ``libmumps-seq``, through a small C shim built on
   first use; see :mod:`shipfe.solvers.mumps`).  LDL^T with SCOTCH/AMD ordering; inertia
@@ -331,6 +331,7 @@ class PardisoFactorization(Factorization):
         U = self._upper(A)
         self.n = U.shape[0]
         self.mtype = 2 if positive_definite else -2
+        self._released = False
         self._h = PardisoHandle(U.indptr, U.indices, U.data, self.mtype, iparm)
         self._h.call(12, allow=(-4,) if self.mtype == 2 else ())
         if self.mtype == 2 and self._h.error == -4:
@@ -349,7 +350,7 @@ class PardisoFactorization(Factorization):
     def release_factors(self) -> None:
         """Free the numerical factors (PARDISO phase 0) but keep the ordering and the symbolic
         analysis, so that :meth:`refactor` can factor another matrix of the same pattern."""
-        if self._h._pt.any() and not getattr(self, "_released", False):
+        if self._h._pt.any() and not self._released:
             self._h.call(0)
             self._released = True
 
