@@ -192,8 +192,13 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     ``solve(B, out=None)`` applies (K - sigma M)^-1 to an (n, p) column-major block: one
     multi-right-hand-side solve, which reads the factors once for all p vectors.  ``M`` is
     the sparse mass matrix or a :class:`~shipfe.solvers.factorization.SparseProduct` of it.
-    The reorthogonalisation is block classical Gram-Schmidt done twice ("twice is enough",
-    Giraud et al. 2005): matrix-matrix products instead of ARPACK's one vector at a time.  The
+    The reorthogonalisation is block classical Gram-Schmidt in two passes ("twice is enough",
+    Giraud et al. 2005), matrix-matrix products instead of ARPACK's one vector at a time: the
+    first against the two blocks that the three-term recurrence couples OP Q_j to (all the
+    Ritz vectors kept, right after a restart), which removes the large components, the second
+    against the whole basis, which removes the round-off that the recurrence lets grow along
+    converged Ritz vectors; a third full pass follows where the second removed more than a tenth of
+    what was left (orthogonality had been lost).  The
     projected matrix T = V^T M OP V is accumulated from the Gram-Schmidt coefficients; a Ritz
     pair (theta, V y) has the residual ||OP x - theta x||_M = ||B y_last||, B the coupling to
     the next block.  The basis grows to ``max_basis`` vectors and is then thick-restarted from
@@ -213,10 +218,12 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     V = np.empty((n, m_max + p), order="F")
     T = np.zeros((m_max + p, m_max + p))
     rhs = np.empty((n, p), order="F")       # the next solve's right-hand sides, M Q
+    mq_prev = np.empty((n, p), order="F")   # M Q of the block before (the recurrence couples it)
     W = np.empty((n, p), order="F")
     MW = np.empty((n, p), order="F")
     spare = (np.empty((n, p), order="F"), np.empty((n, p), order="F"))
     n_solves = restarts = 0
+    third_passes = 0
 
     def start_block(width: int, m: int) -> tuple[np.ndarray, np.ndarray]:
         """Fresh M-orthonormal directions OP(random), orthogonal to V[:, :m]."""
@@ -227,22 +234,43 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         Q, MQ, _, _ = _extend(Wr, None, m)
         return np.asfortranarray(Q), np.asfortranarray(MQ)
 
-    def _extend(W: np.ndarray, MW: np.ndarray | None, m: int, spare=None):
-        """Project W off V[:, :m] (block classical Gram-Schmidt, twice) and orthonormalise it:
-        (Q, MQ, h, B) with W = V h + Q B.  The second pass is needed every step: a single
-        pass leaves the round-off along the converged Ritz vectors, which the operator then
-        amplifies from step to step (Paige's loss of orthogonality)."""
+    def _project(W: np.ndarray, MW: np.ndarray, a: int, b: int, h: np.ndarray) -> np.ndarray:
+        """W -= V c, c = V^T M W over the columns a:b of the basis; c added to h (in place)."""
+        Vab = V[:, a:b]
+        c = gemm(Vab, MW, trans_a=True)                              # V^T M W
+        gemm(Vab, c, out=W, alpha=-1.0, beta=1.0)                     # W -= V c, in place
+        h[a:b] += c
+        return c
+
+    def _extend(W: np.ndarray, MW: np.ndarray | None, m: int, spare=None, local: tuple | None = None):
+        """Project W off V[:, :m] and orthonormalise it: (Q, MQ, h, B) with W = V h + Q B.
+        ``local`` = (lo, M V[:, lo:m] as a list of blocks): the first pass runs over V[:, lo:m]
+        only, with M W updated from those blocks; otherwise both passes run over V[:, :m]."""
+        nonlocal third_passes
         q = W.shape[1]
         MW = Mop.dot(W, out=MW)
         scale = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, MW), 0.0))
         h = np.zeros((m, q))
         if m:
-            Vm = V[:, :m]
-            for _ in range(2):
-                c = gemm(Vm, MW, trans_a=True)                       # V^T M W
-                gemm(Vm, c, out=W, alpha=-1.0, beta=1.0)              # W -= V c, in place
-                h += c
+            if local is not None:
+                lo, m_blocks = local
+                c = _project(W, MW, lo, m, h)
+                row = 0
+                for MB in m_blocks:                                   # M W -= (M V_loc) c
+                    w = MB.shape[1]
+                    gemm(MB, np.asfortranarray(c[row:row + w]), out=MW, alpha=-1.0, beta=1.0)
+                    row += w
+            else:
+                _project(W, MW, 0, m, h)
                 MW = Mop.dot(W, out=MW)
+            c = _project(W, MW, 0, m, h)
+            MW = Mop.dot(W, out=MW)
+            if local is not None:
+                left = np.sqrt(np.maximum(np.einsum("ij,ij->j", W, MW), 0.0))
+                if np.any(np.linalg.norm(c, axis=0) > 0.1 * left):
+                    third_passes += 1
+                    _project(W, MW, 0, m, h)
+                    MW = Mop.dot(W, out=MW)
         Q, MQ, B = _m_orthonormalize(W, MW, scale, spare=spare if q == p else None)
         return Q, MQ, h, B
 
@@ -251,13 +279,17 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     V[:, :q] = Q
     rhs[:, :q] = MQ
     cur, m = 0, q
+    lo, q_prev = None, 0       # start and width of the block before cur (None: no recurrence to use)
     while True:
         Wq = W if q == p else np.empty((n, q), order="F")
         x = solve(rhs[:, :q], out=Wq)
         if x is not Wq:
             Wq[...] = x
         n_solves += 1
-        Q, MQ, h, B = _extend(Wq, MW if q == p else None, m, spare=spare)
+        local = None
+        if lo is not None and q == p:
+            local = (lo, [mq_prev[:, :q_prev], rhs[:, :q]])
+        Q, MQ, h, B = _extend(Wq, MW if q == p else None, m, spare=spare, local=local)
         T[:m, cur:m] = h
         Tm = np.triu(T[:m, :m])
         Tm = Tm + np.triu(Tm, 1).T
@@ -267,10 +299,11 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         res = np.linalg.norm(B @ Y[cur:m, :top], axis=0) if B.shape[0] else np.zeros(top)
         if m >= k and np.all(res <= tol * np.abs(theta[:top])):
             if stats is not None:
-                stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts)
-            del W, MW, spare, rhs
+                stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts, third_passes=third_passes)
+            del W, MW, spare, rhs, mq_prev
             return theta[:k], gemm(V[:, :m], np.asfortranarray(Y[:, :k]))
-        q = Q.shape[1]
+        q_new = Q.shape[1]
+        recurrence = True
         if m + p > m_max:
             # thick restart (Wu & Simon 2000): keep the best Ritz vectors, whose couplings to the
             # new block the next step's Gram-Schmidt coefficients supply
@@ -283,6 +316,11 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
             T[:] = 0.0
             T[:keep, :keep] = np.diag(theta[:keep])
             m = keep
+            recurrence = False        # the next block couples to every Ritz vector kept
+        # the block just solved becomes the one before; its M Q moves to mq_prev
+        mq_prev, rhs = rhs, mq_prev
+        lo, q_prev = (cur, q) if recurrence else (None, 0)
+        q = q_new
         V[:, m:m + q] = Q
         rhs[:, :q] = MQ
         if q < max(1, p // 2):
@@ -292,6 +330,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
             V[:, m + q:m + q + Qe.shape[1]] = Qe
             rhs[:, q:q + Qe.shape[1]] = MQe
             q += Qe.shape[1]
+            lo, q_prev = None, 0      # OP of the new directions has components along the whole basis
         cur, m = m, m + q
 
 
