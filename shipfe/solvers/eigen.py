@@ -142,6 +142,11 @@ def _sturm_bound(lam_all: np.ndarray, n_keep: int, complete: bool = False) -> tu
 
 #: convergence of a Ritz pair of the shift-inverted operator: ||OP x - theta x||_M <= tol |theta|
 BLOCK_LANCZOS_TOL: float = 1e-9
+#: the same for the guard modes beyond the ones wanted, which only place the Sturm bound in the
+#: gap after the last wanted mode: their Ritz values are then exact to about GUARD_TOL^2
+#: relative (the error of a Ritz value is quadratic in the residual), far below any gap the
+#: bound is placed in, and the Sturm count checks the bound whatever they are
+GUARD_TOL: float = 1e-6
 #: ``method="auto"`` uses block Lanczos from this many Lanczos vectors wanted (n_modes plus
 #: the guard modes), or from this many DOFs, and ARPACK below both; measured in
 #: benchmarks/README.md: 20 modes at 111k / 300k / 1M DOF took 7.0 / 15.2 / 47.5 s by block
@@ -182,12 +187,27 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
     return Q, MQ, B
 
 
+def _converged(theta: np.ndarray, res: np.ndarray, need: int, tol: float, guard_tol: float) -> bool:
+    """The first ``need`` Ritz pairs (theta descending), and the rest of a cluster that the last
+    of them belongs to, have res <= tol |theta|; the others res <= guard_tol |theta|."""
+    rel = res / np.maximum(np.abs(theta), 1e-300)
+    j = min(need, len(theta))
+    while j < len(theta) and abs(theta[j] - theta[j - 1]) <= CLUSTER_RTOL * abs(theta[j - 1]):
+        j += 1
+    return bool(np.all(rel[:j] <= tol) and np.all(rel[j:] <= guard_tol))
+
+
 def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | None = None,
                   tol: float = BLOCK_LANCZOS_TOL, seed: int = 0, max_restarts: int = 50,
-                  stats: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  stats: dict | None = None, n_need: int | None = None,
+                  guard_tol: float = GUARD_TOL) -> tuple[np.ndarray, np.ndarray]:
     """The k algebraically largest eigenpairs (theta, X) of OP = (K - sigma M)^-1 M, which is
     self-adjoint in the M inner product: block Lanczos with full M-reorthogonalisation (the
     shifted block Lanczos of Grimes, Lewis & Simon 1994).
+
+    The first ``n_need`` pairs (all k when None) are converged to ``tol``, and so is any pair
+    in a cluster with the last of them (relative spacing below CLUSTER_RTOL); the others, the
+    guards, to ``guard_tol``.
 
     ``solve(B, out=None)`` applies (K - sigma M)^-1 to an (n, p) column-major block: one
     multi-right-hand-side solve, which reads the factors once for all p vectors.  ``M`` is
@@ -208,6 +228,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     several times the arithmetic on the machines measured.
     """
     n = M.shape[0]
+    need = k if n_need is None else max(1, min(int(n_need), k))
     p = block or int(min(16, max(6, math.ceil(k / 6))))
     m_max = max_basis or int(max(4 * k + 2 * p, k + 12 * p))
     m_max = min(m_max, n - p)
@@ -297,7 +318,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         theta, Y = theta[::-1], Y[:, ::-1]
         top = min(k, m)
         res = np.linalg.norm(B @ Y[cur:m, :top], axis=0) if B.shape[0] else np.zeros(top)
-        if m >= k and np.all(res <= tol * np.abs(theta[:top])):
+        if m >= k and _converged(theta[:top], res, need, tol, guard_tol):
             if stats is not None:
                 stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts, third_passes=third_passes)
             del W, MW, spare, rhs, mq_prev
@@ -421,7 +442,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # numpy's OpenBLAS, left with the small dense work, is held to one thread so that
             # its idle threads do not spin on the cores MKL is using
             with single_threaded_blas() if Mop.uses_mkl else contextlib.nullcontext():
-                theta, X = block_lanczos(fac.solve, Mop, k, stats=stats)
+                theta, X = block_lanczos(fac.solve, Mop, k, stats=stats, n_need=n_want)
                 release()                            # before the Rayleigh-Ritz: less peak memory
                 lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})

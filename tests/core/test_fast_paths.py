@@ -36,6 +36,51 @@ def test_block_lanczos_matches_dense_spectrum():
     np.testing.assert_allclose(rb.eigenvalues, ra.eigenvalues, rtol=1e-9)
 
 
+def test_converged_rule_extends_through_a_cluster_and_loosens_the_guards():
+    """The wanted pairs must meet tol; a pair in a cluster with the last wanted one counts as
+    wanted; the other guards only need guard_tol."""
+    from shipfe.solvers.eigen import _converged
+
+    theta = np.array([4.0, 3.0, 2.0, 2.0 * (1 - 1e-9), 1.0])
+    res = np.array([1e-12, 1e-12, 1e-12, 5e-9, 5e-9]) * theta
+    # pair 3 is in a cluster with wanted pair 2 (relative spacing 1e-9 < CLUSTER_RTOL): needs tol
+    assert not _converged(theta, res, 3, 1e-9, 1e-6)
+    res[3] = 1e-12 * theta[3]
+    assert _converged(theta, res, 3, 1e-9, 1e-6)       # pair 4 is a guard: 5e-9 <= 1e-6
+    res[4] = 2e-6 * theta[4]
+    assert not _converged(theta, res, 3, 1e-9, 1e-6)
+    assert not _converged(theta, np.full(5, 1e-12) * theta * [1, 1, 1, 1, 1e4], 5, 1e-9, 1e-6)
+
+
+def test_block_lanczos_wanted_pairs_meet_the_tolerance_with_loose_guards():
+    """n_need = 10 of k = 16: the first 10 Ritz pairs have ||OP x - theta x||_M <= tol theta,
+    measured directly, and they equal the dense eigenvalues; the local first Gram-Schmidt pass
+    leaves the basis M-orthonormal."""
+    from shipfe.solvers.eigen import block_lanczos
+    from shipfe.solvers.factorization import factorize
+
+    rng = np.random.default_rng(7)
+    n = 1200
+    K = (sp.diags([-np.ones(n - 1), 2.0 + 0.01 * rng.random(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4).tocsr()
+    M = sp.diags(1.0 + rng.random(n)).tocsr()
+    sigma = -1.0
+    fac = factorize(shifted_matrix(K, M, sigma), backend="superlu")
+    stats: dict = {}
+    theta, X = block_lanczos(fac.solve, M, 16, n_need=10, stats=stats)
+    OPX = fac.solve(np.asfortranarray(M @ X))
+    R = OPX - X * theta
+    res_m = np.sqrt(np.einsum("ij,ij->j", R, M @ R))
+    # the rule's own estimate is ||B y_last||; measured directly it agrees to round-off of OP X
+    assert np.all(res_m[:10] <= 1.01e-9 * theta[:10] + 1e-14 * theta[0])
+    assert np.all(res_m[10:] <= 1.01e-6 * theta[10:] + 1e-14 * theta[0])
+    G = X.T @ (M @ X)
+    assert abs(G - np.eye(16)).max() < 1e-12
+    lam = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, 9])
+    # converged pairs: eigenvalue error quadratic in the residual, so to round-off
+    np.testing.assert_allclose(sigma + 1.0 / theta[:10], lam, rtol=1e-10)
+    assert stats["block_solves"] > 3
+
+
 def test_assembly_matches_plain_coo_sum():
     """Node-block assembly against a plain COO sum of the same element matrices."""
     from shipfe.assembly.element_matrices import block_matrices
