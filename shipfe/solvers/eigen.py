@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -187,6 +188,72 @@ def _m_orthonormalize(W: np.ndarray, MW: np.ndarray, scale: np.ndarray,
     return Q, MQ, B
 
 
+def block_sizes(n: int, k: int, block: int | None = None, max_basis: int | None = None) -> tuple[int, int]:
+    """(block size p, largest basis m_max) that :func:`block_lanczos` uses for k pairs of an n-DOF problem."""
+    p = block or int(min(16, max(6, math.ceil(k / 6))))
+    m_max = max_basis or int(max(4 * k + 2 * p, k + 12 * p))
+    return p, min(m_max, n - p)
+
+
+#: rows per batch of the in-place basis updates V[:, :j] <- V[:, :m] Y (a few MB, in cache)
+UPDATE_ROWS: int = 4096
+
+
+class LanczosWorkspace:
+    """The arrays of one :func:`block_lanczos` run: the basis V (n, m_max + p), the projected
+    matrix T and the n x p blocks, allocated and written once.
+
+    Writing them first is most of their cost on the machines measured: a fresh page costs a
+    fault, and the host's first touch of it far more than the arithmetic later done on it (100 MB
+    took 0.1-0.28 s).  :meth:`touch_in_background` does that in a thread while the caller
+    factors K - sigma M, whose ordering phase leaves a core idle; :func:`block_lanczos` waits
+    for it before it starts.
+    """
+
+    def __init__(self, n: int, p: int, m_max: int) -> None:
+        self.n, self.p, self.m_max = n, p, m_max
+        self._thread: threading.Thread | None = None
+        self._allocate()
+
+    def _allocate(self) -> None:
+        n, p, m = self.n, self.p, self.m_max
+        self.V = np.empty((n, m + p), order="F")
+        self.T = np.empty((m + p, m + p))
+        # the next solve's right-hand sides (M Q), M Q of the block before, W = OP Q, M W, two spares
+        self.blocks = [np.empty((n, p), order="F") for _ in range(6)]
+        self.rows = np.empty((min(UPDATE_ROWS, n), m + p), order="F")   # the in-place updates' batch
+
+    def _touch(self) -> None:
+        for a in [self.V, self.T, self.rows] + self.blocks:
+            a.fill(0.0)
+
+    def touch_in_background(self) -> "LanczosWorkspace":
+        self._thread = threading.Thread(target=self._touch, name="shipfe-lanczos-workspace", daemon=True)
+        self._thread.start()
+        return self
+
+    def wait(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+
+    def fits(self, n: int, p: int, m_max: int) -> bool:
+        return (self.n, self.p, self.m_max) == (n, p, m_max)
+
+
+def _update_in_place(V: np.ndarray, m: int, Y: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """V[:, :j] = V[:, :m] Y for Y (m, j), j <= m, without an n x j temporary: row batch by
+    row batch through ``rows`` (each batch's result depends on its own rows only)."""
+    j = Y.shape[1]
+    Yf = np.asfortranarray(Y)
+    step = rows.shape[0]
+    for r0 in range(0, V.shape[0], step):
+        r1 = min(V.shape[0], r0 + step)
+        tmp = gemm(V[r0:r1, :m], Yf, out=rows[:r1 - r0, :j])
+        V[r0:r1, :j] = tmp
+    return V[:, :j]
+
+
 def _converged(theta: np.ndarray, res: np.ndarray, need: int, tol: float, guard_tol: float) -> bool:
     """The first ``need`` Ritz pairs (theta descending), and the rest of a cluster that the last
     of them belongs to, have res <= tol |theta|; the others res <= guard_tol |theta|."""
@@ -200,14 +267,17 @@ def _converged(theta: np.ndarray, res: np.ndarray, need: int, tol: float, guard_
 def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | None = None,
                   tol: float = BLOCK_LANCZOS_TOL, seed: int = 0, max_restarts: int = 50,
                   stats: dict | None = None, n_need: int | None = None,
-                  guard_tol: float = GUARD_TOL) -> tuple[np.ndarray, np.ndarray]:
+                  guard_tol: float = GUARD_TOL,
+                  workspace: LanczosWorkspace | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The k algebraically largest eigenpairs (theta, X) of OP = (K - sigma M)^-1 M, which is
     self-adjoint in the M inner product: block Lanczos with full M-reorthogonalisation (the
     shifted block Lanczos of Grimes, Lewis & Simon 1994).
 
     The first ``n_need`` pairs (all k when None) are converged to ``tol``, and so is any pair
     in a cluster with the last of them (relative spacing below CLUSTER_RTOL); the others, the
-    guards, to ``guard_tol``.
+    guards, to ``guard_tol``.  ``workspace``: a :class:`LanczosWorkspace` of the sizes
+    :func:`block_sizes` gives (one is made otherwise); the Ritz vectors returned are a view of
+    its basis.
 
     ``solve(B, out=None)`` applies (K - sigma M)^-1 to an (n, p) column-major block: one
     multi-right-hand-side solve, which reads the factors once for all p vectors.  ``M`` is
@@ -223,26 +293,25 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
     pair (theta, V y) has the residual ||OP x - theta x||_M = ||B y_last||, B the coupling to
     the next block.  The basis grows to ``max_basis`` vectors and is then thick-restarted from
     its best Ritz vectors (Wu & Simon 2000); the Ritz vectors returned are M-orthonormal.
-    Everything is column-major, as the solver wants its right-hand sides, and the per-step
-    n x p arrays are allocated once: first-touch page faults on fresh large arrays cost
-    several times the arithmetic on the machines measured.
+    Everything is column-major, as the solver wants its right-hand sides, and every n-row
+    array lives in the workspace, allocated once: first-touch page faults on fresh large arrays
+    cost several times the arithmetic on the machines measured.  The restarts and the final
+    Ritz vectors update the basis in place.
     """
     n = M.shape[0]
     need = k if n_need is None else max(1, min(int(n_need), k))
-    p = block or int(min(16, max(6, math.ceil(k / 6))))
-    m_max = max_basis or int(max(4 * k + 2 * p, k + 12 * p))
-    m_max = min(m_max, n - p)
+    p, m_max = block_sizes(n, k, block, max_basis)
     if k + p > m_max:
         raise SolverError(f"block Lanczos: {k} modes need more than the {n} DOFs allow; use the dense solver")
     Mop = M if isinstance(M, SparseProduct) else SparseProduct(M)
     rng = np.random.default_rng(seed)
-    V = np.empty((n, m_max + p), order="F")
-    T = np.zeros((m_max + p, m_max + p))
-    rhs = np.empty((n, p), order="F")       # the next solve's right-hand sides, M Q
-    mq_prev = np.empty((n, p), order="F")   # M Q of the block before (the recurrence couples it)
-    W = np.empty((n, p), order="F")
-    MW = np.empty((n, p), order="F")
-    spare = (np.empty((n, p), order="F"), np.empty((n, p), order="F"))
+    if workspace is None or not workspace.fits(n, p, m_max):
+        workspace = LanczosWorkspace(n, p, m_max)
+    workspace.wait()
+    V, T, rows = workspace.V, workspace.T, workspace.rows
+    T[:] = 0.0
+    rhs, mq_prev, W, MW, s1, s2 = workspace.blocks
+    spare = (s1, s2)
     n_solves = restarts = 0
     third_passes = 0
 
@@ -321,8 +390,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         if m >= k and _converged(theta[:top], res, need, tol, guard_tol):
             if stats is not None:
                 stats.update(basis=m, block=p, block_solves=n_solves, restarts=restarts, third_passes=third_passes)
-            del W, MW, spare, rhs, mq_prev
-            return theta[:k], gemm(V[:, :m], np.asfortranarray(Y[:, :k]))
+            return theta[:k], _update_in_place(V, m, Y[:, :k], rows)
         q_new = Q.shape[1]
         recurrence = True
         if m + p > m_max:
@@ -333,7 +401,7 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
                 raise SolverError(f"block Lanczos did not converge {k} modes in {max_restarts} restarts of a "
                                   f"{m_max}-vector basis; {int(np.sum(res <= tol * np.abs(theta[:top])))} converged")
             keep = int(min(m, max(k + p, (m_max + k) // 2)))
-            V[:, :keep] = gemm(V[:, :m], np.asfortranarray(Y[:, :keep]))
+            _update_in_place(V, m, Y[:, :keep], rows)
             T[:] = 0.0
             T[:keep, :keep] = np.diag(theta[:keep])
             m = keep
@@ -425,24 +493,33 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             lam, X = lam[sel], X[:, sel]
         used = "dense"
     else:
-        # for the first n modes the Sturm check refactors these factors' pattern at its bound
-        reuse = f_range is None and sturm and backend == "pardiso"
-        fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None),
-                        sturm_reuse=reuse)
-        release = fac.release_factors if reuse else fac.free
-        timings["factorization_s"] = time.perf_counter() - t1
         k = min(n_want + extra, n - 2)
         use_block = method == "block" or (method == "auto" and (k >= BLOCK_FROM_MODES or n >= BLOCK_FROM_DOFS))
+        workspace = None
         if use_block:
             # block Lanczos converges every vector it is asked for, so it gets fewer guard
             # modes beyond n_want: enough to show a gap for the Sturm bound (pairs, triples)
             k = min(n_want + max(4, n_want // 25), n - 2)
+            # its arrays are written in a thread while K - sigma M is factored
+            workspace = LanczosWorkspace(n, *block_sizes(n, k)).touch_in_background()
+        # for the first n modes the Sturm check refactors these factors' pattern at its bound
+        reuse = f_range is None and sturm and backend == "pardiso"
+        try:
+            fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None),
+                            sturm_reuse=reuse)
+        finally:
+            if workspace is not None:
+                workspace.wait()
+        release = fac.release_factors if reuse else fac.free
+        timings["factorization_s"] = time.perf_counter() - t1
+        if use_block:
             stats: dict = {}
             # with MKL the solves, sparse products and tall GEMMs all run in MKL's thread pool;
             # numpy's OpenBLAS, left with the small dense work, is held to one thread so that
             # its idle threads do not spin on the cores MKL is using
             with single_threaded_blas() if Mop.uses_mkl else contextlib.nullcontext():
-                theta, X = block_lanczos(fac.solve, Mop, k, stats=stats, n_need=n_want)
+                theta, X = block_lanczos(fac.solve, Mop, k, stats=stats, n_need=n_want, workspace=workspace)
+                del workspace                        # X is a view of its basis, freed after the Rayleigh-Ritz
                 release()                            # before the Rayleigh-Ritz: less peak memory
                 lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})

@@ -391,25 +391,41 @@ class PardisoFactorization(Factorization):
 _COL_MAJOR, _NO_TRANS, _TRANS = 102, 111, 112   # CBLAS_LAYOUT, CBLAS_TRANSPOSE
 
 
+def _leading_dimension(A: np.ndarray) -> int | None:
+    """BLAS's leading dimension of a float64 matrix stored column by column (a column-major
+    array or a block of rows of one), else None."""
+    if A.ndim != 2 or A.dtype != np.float64:
+        return None
+    rows, cols = A.shape
+    s0, s1 = A.strides
+    if rows > 1 and s0 != 8:
+        return None
+    if cols <= 1:
+        return max(1, rows)
+    return s1 // 8 if s1 > 0 and s1 % 8 == 0 and s1 // 8 >= rows else None
+
+
 def gemm(A: np.ndarray, B: np.ndarray, out: np.ndarray | None = None, alpha: float = 1.0, beta: float = 0.0,
          trans_a: bool = False) -> np.ndarray:
-    """out = alpha op(A) B + beta out, op(A) = A or A^T, for column-major float64 matrices.
+    """out = alpha op(A) B + beta out, op(A) = A or A^T, for float64 matrices stored column by
+    column (column-major arrays, or blocks of rows of them: any leading dimension).
 
     Where MKL loads this is MKL's ``cblas_dgemm``, which runs in the same OpenMP thread pool as
     the PARDISO solves and the sparse products between which the eigen solver calls it: with
     numpy's OpenBLAS there, each library's idle threads spin on the cores the other one is
     using (measured in benchmarks/README.md).  The update of a tall block in place
-    (``out=W, alpha=-1, beta=1``) needs no temporary.  Elsewhere, or for operands that are not
-    column-major, it is numpy's product.  ``out`` (when given) must be column-major; with
-    beta = 0 its contents are ignored."""
+    (``out=W, alpha=-1, beta=1``) needs no temporary.  Elsewhere, or for other operands, it is
+    numpy's product.  ``out`` (when given) must not overlap A or B; with beta = 0 its contents
+    are ignored."""
     m, k = (A.shape[1], A.shape[0]) if trans_a else A.shape
     if B.shape[0] != k:
         raise ValueError(f"gemm: shapes {A.shape}{'^T' if trans_a else ''} and {B.shape} do not match")
     n = B.shape[1]
     lib = _mkl_library()
-    ok = (lib is not None and A.dtype == B.dtype == np.float64 and A.flags.f_contiguous and B.flags.f_contiguous
-          and (out is None or (out.flags.f_contiguous and out.shape == (m, n) and out.dtype == np.float64))
-          and min(m, n, k) > 0)
+    lda, ldb = _leading_dimension(A), _leading_dimension(B)
+    ldc = None if out is None else _leading_dimension(out)
+    ok = (lib is not None and lda is not None and ldb is not None
+          and (out is None or (ldc is not None and out.shape == (m, n))) and min(m, n, k) > 0)
     if not ok:
         # (B^T A^T)^T: OpenBLAS runs a tall-times-small product 2-3x faster in that shape
         prod = A.T @ B if trans_a else (B.T @ A.T).T
@@ -425,13 +441,14 @@ def gemm(A: np.ndarray, B: np.ndarray, out: np.ndarray | None = None, alpha: flo
         return out
     if out is None:
         out = np.empty((m, n), order="F")
+        ldc = max(1, m)
         beta = 0.0
     f64p = ctypes.POINTER(ctypes.c_double)
     fn = lib.cblas_dgemm
     fn.restype = None
     fn(_COL_MAJOR, _TRANS if trans_a else _NO_TRANS, _NO_TRANS, m, n, k, ctypes.c_double(alpha),
-       A.ctypes.data_as(f64p), max(1, A.shape[0]), B.ctypes.data_as(f64p), max(1, B.shape[0]),
-       ctypes.c_double(beta), out.ctypes.data_as(f64p), max(1, m))
+       A.ctypes.data_as(f64p), lda, B.ctypes.data_as(f64p), ldb,
+       ctypes.c_double(beta), out.ctypes.data_as(f64p), ldc)
     return out
 
 

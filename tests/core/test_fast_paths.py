@@ -81,6 +81,30 @@ def test_block_lanczos_wanted_pairs_meet_the_tolerance_with_loose_guards():
     assert stats["block_solves"] > 3
 
 
+def test_basis_update_in_place_and_workspace():
+    """V[:, :j] = V[:, :m] Y row batch by row batch equals the product (uneven last batch), and
+    a workspace written in a background thread gives block Lanczos the same answer as a fresh one."""
+    from shipfe.solvers.eigen import LanczosWorkspace, _update_in_place, block_lanczos, block_sizes
+    from shipfe.solvers.factorization import factorize
+
+    rng = np.random.default_rng(3)
+    V = np.asfortranarray(rng.standard_normal((1003, 12)))
+    Y = rng.standard_normal((9, 5))
+    ref = V[:, :9] @ Y
+    out = _update_in_place(V, 9, Y, np.empty((100, 12), order="F"))
+    np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-13)   # sums of 9 products
+    assert np.shares_memory(out, V)
+    n = 600
+    K = (sp.diags([-np.ones(n - 1), 2.0 + rng.random(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4).tocsr()
+    M = sp.diags(1.0 + rng.random(n)).tocsr()
+    fac = factorize(shifted_matrix(K, M, -1.0), backend="superlu")
+    ws = LanczosWorkspace(n, *block_sizes(n, 12)).touch_in_background()
+    t1, X1 = block_lanczos(fac.solve, M, 12, workspace=ws)
+    t2, X2 = block_lanczos(fac.solve, M, 12)
+    np.testing.assert_array_equal(t1, t2)                          # the same arithmetic
+    np.testing.assert_array_equal(X1, X2)
+
+
 def test_assembly_matches_plain_coo_sum():
     """Node-block assembly against a plain COO sum of the same element matrices."""
     from shipfe.assembly.element_matrices import block_matrices
@@ -186,6 +210,12 @@ def test_gemm_matches_numpy_with_and_without_mkl(monkeypatch):
         garbage = np.full((3000, 6), np.nan, order="F")      # beta = 0 ignores what out holds
         np.testing.assert_allclose(fz.gemm(V, C, out=garbage), V @ C, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(fz.gemm(np.ascontiguousarray(V), C), V @ C, rtol=1e-12, atol=1e-12)
+        # blocks of rows of column-major arrays (leading dimension > rows), into such a block
+        big = np.zeros((3000, 9), order="F")
+        got = fz.gemm(V[100:900, :30], C[:30], out=big[1000:1800, 2:8])
+        np.testing.assert_allclose(big[1000:1800, 2:8], V[100:900, :30] @ C[:30], rtol=1e-12, atol=1e-12)
+        assert np.all(big[:1000] == 0) and np.all(big[1800:] == 0) and np.all(big[:, :2] == 0)
+        np.testing.assert_allclose(fz.gemm(V[5:20], W[5:20], trans_a=True), V[5:20].T @ W[5:20], rtol=1e-12, atol=1e-12)
     try:
         fz.gemm(V, W)
     except ValueError as e:
