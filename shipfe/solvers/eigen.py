@@ -27,8 +27,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import SolverError
-from .factorization import (SparseProduct, count_below, default_backend, factorize, gemm, shifted_matrix,
-                            single_threaded_blas)
+from .factorization import (ShiftedPencil, SparseProduct, count_below, default_backend, factorize, gemm,
+                            shifted_matrix, single_threaded_blas)
 
 #: default shift below zero, as a frequency: sigma = -(2 pi f)^2
 DEFAULT_SHIFT_HZ: float = 0.1
@@ -459,6 +459,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
     Kop, Mop = SparseProduct(K), SparseProduct(M)   # products with blocks of vectors (MKL where it loads)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
+    # K - sigma M in PARDISO's form for each shift and Sturm bound, from one pattern
+    pencil = ShiftedPencil(K, M) if backend == "pardiso" and n > DENSE_LIMIT else None
     sigma = -hz_to_lambda(shift_hz)
     lower = None
     if f_range is not None:
@@ -466,8 +468,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         if not (f2 > f1 >= 0):
             raise SolverError(f"frequency range [{f1}, {f2}] Hz: need 0 <= f1 < f2")
         lam1, lam2 = hz_to_lambda(f1), hz_to_lambda(f2)
-        n_lo = count_below(K, M, lam1, backend) if f1 > 0 else 0
-        n_hi = count_below(K, M, lam2, backend)
+        n_lo = count_below(K, M, lam1, backend, pencil=pencil) if f1 > 0 else 0
+        n_hi = count_below(K, M, lam2, backend, pencil=pencil)
         timings["sturm_s"] = time.perf_counter() - t0
         if n_lo < 0 or n_hi < 0:
             raise SolverError("no inertia available to size the interval; ask for a number of modes instead")
@@ -505,8 +507,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         # for the first n modes the Sturm check refactors these factors' pattern at its bound
         reuse = f_range is None and sturm and backend == "pardiso"
         try:
-            fac = factorize(shifted_matrix(K, M, sigma), backend=backend, positive_definite=(lower is None),
-                            sturm_reuse=reuse)
+            fac = factorize(pencil.upper(sigma) if pencil is not None else shifted_matrix(K, M, sigma),
+                            backend=backend, positive_definite=(lower is None), sturm_reuse=reuse)
         finally:
             if workspace is not None:
                 workspace.wait()
@@ -564,7 +566,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                                                   "ask for a frequency range instead")
         else:
             bound, n_below = gap
-            count = count_below(K, M, bound, backend, reuse=fac)
+            count = count_below(K, M, bound, backend, reuse=fac, pencil=pencil)
             status = "passed" if count == n_below else ("failed" if count >= 0 else "not run")
             check = SturmCheck(status, float(lambda_to_hz(bound)), None, count, n_below,
                                f"{count} eigenvalues below {float(lambda_to_hz(bound)):.6g} Hz by the inertia of "

@@ -338,8 +338,10 @@ class PardisoFactorization(Factorization):
             raise SolverError("matrix is not positive definite")
 
     @staticmethod
-    def _upper(A: sp.spmatrix) -> sp.csr_matrix:
+    def _upper(A: "sp.spmatrix | UpperTriangle") -> sp.csr_matrix:
         """The upper triangle with every diagonal entry in the structure (PARDISO needs them)."""
+        if isinstance(A, UpperTriangle):
+            return A.U
         U = upper_triangle(A)
         missing = np.flatnonzero(U.diagonal() == 0)
         if len(missing):
@@ -506,9 +508,10 @@ IPARM_FOR_INERTIA = {1: ORDERING_FOR_INERTIA}
 IPARM_FOR_REUSE = {1: ORDERING_FOR_INERTIA}
 
 
-def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = False,
+def factorize(A: "sp.spmatrix | UpperTriangle", backend: str = "auto", positive_definite: bool = False,
               for_inertia_only: bool = False, sturm_reuse: bool = False) -> Factorization:
-    """Factor symmetric A with the chosen backend (``auto``: the fastest one installed).
+    """Factor symmetric A (a sparse matrix, or an :class:`UpperTriangle`) with the chosen
+    backend (``auto``: the fastest one installed).
     ``for_inertia_only``: the factors will not be solved with, only counted (Sturm check).
     ``sturm_reuse``: the factors are solved with and their analysis is then reused for a Sturm
     count of the same pattern (:func:`count_below` with ``reuse``); with PARDISO that is an
@@ -520,6 +523,8 @@ def factorize(A: sp.spmatrix, backend: str = "auto", positive_definite: bool = F
             return PardisoFactorization(A, positive_definite=False, iparm=IPARM_FOR_REUSE)
         return PardisoFactorization(A, positive_definite=positive_definite,
                                     iparm=IPARM_FOR_INERTIA if for_inertia_only else IPARM_FOR_SOLVES)
+    if isinstance(A, UpperTriangle):
+        A = A.full()
     if backend == "mumps":
         from .mumps import MumpsFactorization
 
@@ -538,13 +543,80 @@ def shifted_matrix(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> sp.csr_matri
     return (K - sigma * M).tocsr()
 
 
+class UpperTriangle:
+    """A symmetric sparse matrix given by its upper triangle (CSR, sorted, every diagonal entry
+    in the structure): PARDISO's input, which :class:`PardisoFactorization` takes as it is."""
+
+    def __init__(self, U: sp.csr_matrix) -> None:
+        self.U = U
+        self.shape = U.shape
+
+    def full(self) -> sp.csr_matrix:
+        return (self.U + sp.triu(self.U, 1, format="csr").T).tocsr()
+
+
+class ShiftedPencil:
+    """The upper triangle of K - sigma M for several sigma (the eigen solver's factorization and
+    its Sturm counts) on one pattern: the union of the patterns of K, M and the diagonal, and
+    the places of K's and M's entries in it, are found once; each shift is then one scaled
+    copy of data.  Where M's pattern lies inside K's and K holds every diagonal entry (the
+    assembled models), the pattern is K's own."""
+
+    def __init__(self, K: sp.spmatrix, M: sp.spmatrix) -> None:
+        Ku, Mu = upper_triangle(_sorted_csr(K)), upper_triangle(_sorted_csr(M))
+        n = Ku.shape[0]
+        kK, kM = _entry_keys(Ku), _entry_keys(Mu)
+        kD = np.arange(n, dtype=np.int64) * (n + 1)
+        pos_m, pos_d = np.searchsorted(kK, kM), np.searchsorted(kK, kD)
+        if _all_found(kK, kM, pos_m) and _all_found(kK, kD, pos_d):
+            self._indptr, self._indices, self._k_data, self._pos_m = Ku.indptr, Ku.indices, Ku.data, pos_m
+        else:
+            kU = np.union1d(np.union1d(kK, kM), kD)
+            rows = kU // n
+            idx_t = Ku.indices.dtype if len(kU) < 2**31 else np.int64
+            self._indptr = np.zeros(n + 1, dtype=idx_t)
+            np.cumsum(np.bincount(rows, minlength=n), out=self._indptr[1:])
+            self._indices = (kU - rows * n).astype(idx_t)
+            self._k_data = np.zeros(len(kU))
+            self._k_data[np.searchsorted(kU, kK)] = Ku.data
+            self._pos_m = np.searchsorted(kU, kM)
+        self._m_data = Mu.data
+        self.shape = Ku.shape
+
+    def upper(self, sigma: float) -> UpperTriangle:
+        data = self._k_data.copy()
+        data[self._pos_m] -= sigma * self._m_data
+        U = sp.csr_matrix((data, self._indices, self._indptr), shape=self.shape, copy=False)
+        U.has_sorted_indices = True
+        return UpperTriangle(U)
+
+
+def _sorted_csr(A: sp.spmatrix) -> sp.csr_matrix:
+    A = sp.csr_matrix(A)
+    return A if A.has_sorted_indices else A.sorted_indices()
+
+
+def _entry_keys(A: sp.csr_matrix) -> np.ndarray:
+    """row * n + column of every stored entry: ascending for a sorted CSR matrix."""
+    n = A.shape[0]
+    rows = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr))
+    return rows * n + A.indices
+
+
+def _all_found(sorted_keys: np.ndarray, keys: np.ndarray, pos: np.ndarray) -> bool:
+    if len(keys) == 0:
+        return True
+    return bool(pos.max() < len(sorted_keys) and np.array_equal(sorted_keys[pos], keys))
+
+
 def count_below(K: sp.spmatrix, M: sp.spmatrix, lam: float, backend: str = "auto",
-                reuse: Factorization | None = None) -> int:
+                reuse: Factorization | None = None, pencil: ShiftedPencil | None = None) -> int:
     """Number of eigenvalues of K x = lambda M x below ``lam``: the negative pivots of K - lam M
     (Sylvester's law of inertia; the Sturm-sequence property).  ``reuse``: a PARDISO LDL^T
     factorization of a matrix of the same pattern (K - sigma M) whose analysis is kept: only
-    the numerical factorization is redone, in its place (it is freed afterwards)."""
-    A = shifted_matrix(K, M, lam)
+    the numerical factorization is redone, in its place (it is freed afterwards).  ``pencil``:
+    a :class:`ShiftedPencil` of K and M, which forms K - lam M faster."""
+    A = pencil.upper(lam) if pencil is not None else shifted_matrix(K, M, lam)
     if isinstance(reuse, PardisoFactorization) and reuse.refactor(A):
         inertia = reuse.inertia()
         reuse.free()

@@ -140,6 +140,41 @@ def test_assembly_matches_plain_coo_sum():
     assert abs(s.K - ref).max() == 0.0
 
 
+def test_shifted_pencil_matches_k_minus_sigma_m():
+    """The pencil's upper triangle of K - sigma M equals the plain one, on K's own pattern when M's
+    lies inside it and on the union (with the diagonal added) when it does not; PARDISO's
+    inertia of it equals the dense count."""
+    from shipfe.solvers.factorization import ShiftedPencil, count_below, pardiso_available
+
+    rng = np.random.default_rng(9)
+    n = 60
+    A = sp.random(n, n, density=0.1, random_state=4, format="csr")
+    K = (A @ A.T + sp.eye(n)).tocsr()
+    M_in = sp.csr_matrix((rng.random(K.nnz) + 0.5, K.indices.copy(), K.indptr.copy()), shape=K.shape)
+    M_in = ((M_in + M_in.T) * 0.5).tocsr()
+    M_in = (M_in + sp.diags(np.asarray(abs(M_in).sum(axis=1)).ravel() + 1.0)).tocsr()   # diagonally dominant
+    B = sp.random(n, n, density=0.05, random_state=6, format="csr")
+    M_out = (B @ B.T + sp.diags(rng.random(n) + 0.1)).tocsr()
+    K_nodiag = K.tolil()
+    K_nodiag[3, 3] = 0.0
+    K_nodiag = K_nodiag.tocsr()
+    K_nodiag.eliminate_zeros()
+    nnz_k = upper_triangle(K).nnz
+    for KK, MM, nnz in ((K, M_in, nnz_k), (K, M_out, None), (K_nodiag, M_out, None)):
+        P = ShiftedPencil(KK, MM)
+        # K's own pattern where M's lies inside it, else the larger union
+        assert (P.upper(0.0).U.nnz == nnz_k) if nnz else (P.upper(0.0).U.nnz > upper_triangle(KK).nnz)
+        for sigma in (0.0, 1.7, -3.0):
+            U = P.upper(sigma)
+            assert np.all(U.U.diagonal() == (KK - sigma * MM).diagonal())
+            assert np.all(np.diff(U.U.indptr) > 0)
+            assert abs(U.full() - (KK - sigma * MM)).max() < 1e-13 * abs(KK).max()
+        if pardiso_available():
+            lam = sla.eigh(KK.toarray(), MM.toarray(), eigvals_only=True)
+            bound = 0.5 * (lam[9] + lam[10])
+            assert count_below(KK, MM, bound, "pardiso", pencil=P) == 10
+
+
 def test_upper_triangle_and_shift():
     rng = np.random.default_rng(2)
     A = sp.random(50, 50, density=0.2, random_state=3, format="csr")
