@@ -22,9 +22,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from ..errors import SolverError
 from .factorization import (ShiftedPencil, SparseProduct, count_below, default_backend, factorize, gemm,
@@ -89,6 +87,8 @@ def _dense_modes(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> tuple[np.ndarr
     K - sigma M is positive definite for sigma below the spectrum, M may be singular
     (lumped masses without rotary inertia): those eigenvalues are infinite (mu = 0) and dropped.
     """
+    import scipy.linalg as sla   # here, not at import: the large-model path does not need it
+
     A = (K - sigma * M).toarray()
     Md = M.toarray()
     try:
@@ -426,10 +426,19 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
 def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rayleigh-Ritz of the pencil (K, M) on span(X): the eigenpairs of X^T K X z = lambda X^T M X z,
     whose vectors X z are M-orthonormal to round-off whatever orthogonality X had lost.
-    K and M: sparse matrices or :class:`SparseProduct` s."""
+    K and M: sparse matrices or :class:`SparseProduct` s.  X^T M X = L L^T (Cholesky; it is
+    close to I), then the standard problem L^-1 X^T K X L^-T u = lambda u, z = L^-T u."""
     A = X.T @ (K @ X)
     Bm = X.T @ (M @ X)
-    lam, Z = sla.eigh(0.5 * (A + A.T), 0.5 * (Bm + Bm.T))
+    A, Bm = 0.5 * (A + A.T), 0.5 * (Bm + Bm.T)
+    try:
+        Linv = np.linalg.inv(np.linalg.cholesky(Bm))
+    except np.linalg.LinAlgError:
+        raise SolverError("Rayleigh-Ritz: the Lanczos vectors are linearly dependent (X^T M X is not "
+                          "positive definite); orthogonality was lost") from None
+    C = Linv @ A @ Linv.T
+    lam, U = np.linalg.eigh(0.5 * (C + C.T))
+    Z = Linv.T @ U
     return lam, gemm(np.asfortranarray(X), np.asfortranarray(Z))
 
 
@@ -526,6 +535,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                 lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
+            import scipy.sparse.linalg as spla   # ARPACK: here, not at import
+
             op = spla.LinearOperator((n, n), matvec=fac.solve, matmat=fac.solve, dtype=float)
             M_lin = spla.LinearOperator((n, n), matvec=Mop.dot, matmat=Mop.dot, dtype=float)
             which = "LM" if lower is None else "LA"

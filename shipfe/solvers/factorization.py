@@ -25,7 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from ..errors import ShipfeWarning, SolverError
 
@@ -66,6 +65,8 @@ class SuperLUFactorization(Factorization):
     backend = "superlu"
 
     def __init__(self, A: sp.spmatrix, permc_spec: str = "MMD_AT_PLUS_A") -> None:
+        import scipy.sparse.linalg as spla   # here, not at import: PARDISO runs without it
+
         A = sp.csc_matrix(A)
         try:
             self._lu = spla.splu(A, permc_spec=permc_spec, diag_pivot_thresh=0.0,

@@ -7,7 +7,6 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from shipfe.errors import SolverError
-from shipfe.solvers import eigen as eigen_mod
 from shipfe.solvers.eigen import lambda_to_hz, solve_modes
 from shipfe.solvers.factorization import count_below, factorize, mumps_available, pardiso_available
 
@@ -79,8 +78,10 @@ def test_sturm_count_reuses_the_lanczos_analysis():
 def test_sturm_check_detects_a_missed_mode(monkeypatch, backend):
     """Drop one eigenpair from the Lanczos output: the inertia count must expose it (with
     PARDISO through the refactorization of the Lanczos factors' analysis)."""
+    import scipy.sparse.linalg as spla           # the eigen solver imports it where it uses ARPACK
+
     K, M, lam = pencil()
-    real_eigsh = eigen_mod.spla.eigsh
+    real_eigsh = spla.eigsh
 
     def lossy_eigsh(*args, **kw):
         w, v = real_eigsh(*args, **kw)
@@ -88,7 +89,7 @@ def test_sturm_check_detects_a_missed_mode(monkeypatch, backend):
         keep = np.delete(order, 3)              # lose the 4th eigenvalue
         return w[keep], v[:, keep]
 
-    monkeypatch.setattr(eigen_mod.spla, "eigsh", lossy_eigsh)
+    monkeypatch.setattr(spla, "eigsh", lossy_eigsh)
     r = solve_modes(K, M, n_modes=10, backend=backend, method="arpack")
     assert r.sturm.status == "failed"
     assert r.sturm.expected == r.sturm.found + 1
