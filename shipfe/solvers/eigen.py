@@ -197,6 +197,9 @@ def block_sizes(n: int, k: int, block: int | None = None, max_basis: int | None 
 
 #: rows per batch of the in-place basis updates V[:, :j] <- V[:, :m] Y (a few MB, in cache)
 UPDATE_ROWS: int = 4096
+#: most memory a :class:`LanczosWorkspace` writes ahead, while the factorization runs (all of
+#: it up to about 200k DOF and 20 modes)
+TOUCH_MAX_BYTES: int = 256 * 2**20
 
 
 class LanczosWorkspace:
@@ -206,8 +209,8 @@ class LanczosWorkspace:
     Writing them first is most of their cost on the machines measured: a fresh page costs a
     fault, and the host's first touch of it far more than the arithmetic later done on it (100 MB
     took 0.1-0.28 s).  :meth:`touch_in_background` does that in a thread while the caller
-    factors K - sigma M, whose ordering phase leaves a core idle; :func:`block_lanczos` waits
-    for it before it starts.
+    factors K - sigma M, whose ordering phase leaves a core idle (up to TOUCH_MAX_BYTES);
+    :func:`block_lanczos` waits for it before it starts.
     """
 
     def __init__(self, n: int, p: int, m_max: int) -> None:
@@ -224,8 +227,17 @@ class LanczosWorkspace:
         self.rows = np.empty((min(UPDATE_ROWS, n), m + p), order="F")   # the in-place updates' batch
 
     def _touch(self) -> None:
-        for a in [self.V, self.T, self.rows] + self.blocks:
+        """Write the arrays, the per-step blocks first, up to TOUCH_MAX_BYTES in all: pages
+        touched here stay resident while the factorization runs, so more would add to the
+        peak memory of large solves (the rest is touched when the Lanczos gets to it)."""
+        budget = TOUCH_MAX_BYTES
+        for a in self.blocks + [self.rows, self.T]:
+            if a.nbytes > budget:
+                return
             a.fill(0.0)
+            budget -= a.nbytes
+        col = 8 * self.V.shape[0]
+        self.V[:, :min(self.V.shape[1], budget // col)].fill(0.0)
 
     def touch_in_background(self) -> "LanczosWorkspace":
         self._thread = threading.Thread(target=self._touch, name="shipfe-lanczos-workspace", daemon=True)
@@ -530,7 +542,10 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
             # its idle threads do not spin on the cores MKL is using
             with single_threaded_blas() if Mop.uses_mkl else contextlib.nullcontext():
                 theta, X = block_lanczos(fac.solve, Mop, k, stats=stats, n_need=n_want, workspace=workspace)
-                del workspace                        # X is a view of its basis, freed after the Rayleigh-Ritz
+                # X is a view of the workspace's basis (m_max + p columns): copied out so that
+                # the basis is freed before the Rayleigh-Ritz, whose products would add to it
+                X = np.array(X, order="F")
+                del workspace
                 release()                            # before the Rayleigh-Ritz: less peak memory
                 lam, X = _rayleigh_ritz(Kop, Mop, X)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
