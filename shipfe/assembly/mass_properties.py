@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..model.model import Model
-from .assemble import assemble_full
+from ..model.model import ElementBlock, Model
+from .assemble import KERNEL_CHUNK, assemble_full
 from .element_matrices import block_matrices
 
 
@@ -56,6 +56,13 @@ def mass_of_matrix(M: sp.spmatrix, xyz: np.ndarray) -> tuple[float, np.ndarray]:
     return float(m), cog
 
 
+def _translational_masses(model: Model, block: ElementBlock, s: slice) -> np.ndarray:
+    part = ElementBlock(block.kind, block.section, block.ids[s], block.conn[s],
+                        None if block.orientation is None else block.orientation[s])
+    _, Me = block_matrices(model, part, want_k=False)
+    return Me[:, 0::6, 0::6].sum(axis=(1, 2))
+
+
 def mass_summary(model: Model, M_full: sp.spmatrix | None = None) -> MassSummary:
     """Total mass, centre of gravity, mass per element kind and per element set."""
     if M_full is None:
@@ -66,9 +73,10 @@ def mass_summary(model: Model, M_full: sp.spmatrix | None = None) -> MassSummary
     for block in model.blocks:
         if len(block) == 0:
             continue
-        _, Me = block_matrices(model, block, want_k=False)
-        # translational mass of each element: sum of the ux-ux entries over all node pairs
-        m_el = Me[:, 0::6, 0::6].sum(axis=(1, 2))
+        # translational mass of each element: sum of the ux-ux entries over all node pairs,
+        # batch by batch (the element matrices of a whole block would be a large fresh array)
+        m_el = np.concatenate([_translational_masses(model, block, slice(a, a + KERNEL_CHUNK))
+                               for a in range(0, len(block), KERNEL_CHUNK)])
         by_kind[block.kind] = by_kind.get(block.kind, 0.0) + float(m_el.sum())
         ids_parts.append(block.ids)
         mass_parts.append(m_el)
