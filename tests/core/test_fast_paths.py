@@ -34,6 +34,13 @@ def test_block_lanczos_matches_dense_spectrum():
     ra = solve_modes(K3, M3, n_modes=9, method="arpack")
     rb = solve_modes(K3, M3, n_modes=9, method="block")
     np.testing.assert_allclose(rb.eigenvalues, ra.eigenvalues, rtol=1e-9)
+    # the last wanted mode inside a triple (modes 10-12 equal): the cluster rule converges all
+    # three to the wanted tolerance, and the Sturm bound goes after the triple
+    rc = solve_modes(K3, M3, n_modes=10, method="block")
+    ref = solve_modes(K3, M3, n_modes=12, method="arpack").eigenvalues[:10]
+    np.testing.assert_allclose(rc.eigenvalues, ref, rtol=1e-9)
+    assert rc.sturm.status == "passed" and rc.sturm.found == 12
+    assert rc.residuals.max() < 1e-6
 
 
 def test_converged_rule_extends_through_a_cluster_and_loosens_the_guards():
