@@ -5,6 +5,7 @@ first 20 frequencies side by side.
     python benchmarks/bench_calculix.py                  # ~100k DOF
     python benchmarks/bench_calculix.py --dofs 30k       # smaller, faster
     python benchmarks/bench_calculix.py --no-s8r         # skip the S8R reference run
+    python benchmarks/bench_calculix.py --no-s8r --repeat 5   # five alternated pairs, median ratio
 
 The deck: the shell box girder of ``shipfe.examples.box_girder`` (40 m x 2 m x 2 m, 20 mm
 plating) with steel diaphragms (transverse bulkheads) about every 2.5 m, a 50 t engine as a
@@ -192,7 +193,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-s8r", action="store_true", help="skip the ccx S8R reference run")
     ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per program run")
     ap.add_argument("--keep", type=Path, default=None, help="keep the decks and outputs in this folder")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run shipfe and ccx on the S4 deck this many times, alternated, and print every ratio "
+                         "and their median (the summary table then shows median times)")
     a = ap.parse_args(argv)
+    if a.repeat < 1:
+        ap.error(f"--repeat must be at least 1, got {a.repeat}")
     if shutil.which("ccx") is None:
         print("ccx (CalculiX) is not on PATH: install the Debian package calculix-ccx")
         return 2
@@ -211,11 +217,26 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# bench_calculix: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}; deck {deck} "
           f"({model.n_nodes} nodes, {model.n_elements} S4 shells, 24 springs, 1 mass; girder nx={g.nx} ny={g.ny})",
           flush=True)
-    t_sf, res = run_shipfe(deck, a.timeout)
-    print(f"shipfe: {t_sf:.1f} s wall, {res['dofs']} DOF, Sturm {res['sturm_check']}, "
-          f"solver timings {json.dumps({k: round(v, 2) for k, v in res.get('timings_s', {}).items()})}", flush=True)
-    t_s4, f_s4 = run_ccx(deck, a.timeout)
-    print(f"ccx S4 (same deck): {t_s4:.1f} s wall", flush=True)
+    pairs = []
+    for r in range(a.repeat):
+        t_sf, res = run_shipfe(deck, a.timeout)
+        print(f"shipfe: {t_sf:.1f} s wall, {res['dofs']} DOF, Sturm {res['sturm_check']}, "
+              f"solver timings {json.dumps({k: round(v, 2) for k, v in res.get('timings_s', {}).items()})}",
+              flush=True)
+        t_s4, f_s4 = run_ccx(deck, a.timeout)
+        print(f"ccx S4 (same deck): {t_s4:.1f} s wall", flush=True)
+        pairs.append((t_sf, t_s4))
+    if a.repeat > 1:
+        # the machine's speed drifts: each ratio is taken from one shipfe run and the ccx run right after it
+        print()
+        print("| run | shipfe s | ccx S4 s | ratio |")
+        print("|---|---|---|---|")
+        for r, (x, y) in enumerate(pairs, 1):
+            print(f"| {r} | {x:.1f} | {y:.1f} | {y / x:.1f}x |")
+        ratios = np.array([y / x for x, y in pairs])
+        print(f"ratio over {len(pairs)} pairs: median {np.median(ratios):.1f}x, range {ratios.min():.1f}-"
+              f"{ratios.max():.1f}x")
+        t_sf, t_s4 = float(np.median([x for x, _ in pairs])), float(np.median([y for _, y in pairs]))
     f_sf = np.array(res["frequencies_hz"])
     f_s8, t_s8, n_s8 = None, None, None
     if not a.no_s8r:
