@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from ..conventions import DOF_NAMES, DOFS_PER_NODE
 from ..elements import discrete
 from ..errors import SolverError
-from ..model.model import GROUND, ElementBlock, Model
+from ..model.model import GROUND, Model
 from .element_matrices import block_matrices
 
 #: a DOF whose stiffness diagonal is below this fraction of the largest diagonal of its
@@ -136,9 +136,7 @@ def _sources(model: Model, lumped: bool, want_k: bool) -> list[_Source]:
         rows = model.node_rows(block.conn, f"{block.kind} block {block.section!r}")
 
         def mats(s: slice, block=block):
-            part = ElementBlock(block.kind, block.section, block.ids[s], block.conn[s],
-                                None if block.orientation is None else block.orientation[s])
-            Ke, Me = block_matrices(model, part, lumped=lumped, want_k=want_k)
+            Ke, Me = block_matrices(model, block.subset(s), lumped=lumped, want_k=want_k)
             return (Ke if want_k else None), Me
 
         out.append(_Source(rows, mats))

@@ -56,11 +56,14 @@ def mass_of_matrix(M: sp.spmatrix, xyz: np.ndarray) -> tuple[float, np.ndarray]:
     return float(m), cog
 
 
-def _translational_masses(model: Model, block: ElementBlock, s: slice) -> np.ndarray:
-    part = ElementBlock(block.kind, block.section, block.ids[s], block.conn[s],
-                        None if block.orientation is None else block.orientation[s])
-    _, Me = block_matrices(model, part, want_k=False)
-    return Me[:, 0::6, 0::6].sum(axis=(1, 2))
+def _translational_masses(model: Model, block: ElementBlock) -> np.ndarray:
+    """Each element's translational mass: the sum of its ux-ux mass entries over all node pairs,
+    batch by batch (the element matrices of a whole block would be a large fresh array)."""
+    parts = []
+    for a in range(0, len(block), KERNEL_CHUNK):
+        _, Me = block_matrices(model, block.subset(slice(a, a + KERNEL_CHUNK)), want_k=False)
+        parts.append(Me[:, 0::6, 0::6].sum(axis=(1, 2)))
+    return np.concatenate(parts)
 
 
 def mass_summary(model: Model, M_full: sp.spmatrix | None = None) -> MassSummary:
@@ -73,10 +76,7 @@ def mass_summary(model: Model, M_full: sp.spmatrix | None = None) -> MassSummary
     for block in model.blocks:
         if len(block) == 0:
             continue
-        # translational mass of each element: sum of the ux-ux entries over all node pairs,
-        # batch by batch (the element matrices of a whole block would be a large fresh array)
-        m_el = np.concatenate([_translational_masses(model, block, slice(a, a + KERNEL_CHUNK))
-                               for a in range(0, len(block), KERNEL_CHUNK)])
+        m_el = _translational_masses(model, block)
         by_kind[block.kind] = by_kind.get(block.kind, 0.0) + float(m_el.sum())
         ids_parts.append(block.ids)
         mass_parts.append(m_el)

@@ -48,6 +48,11 @@ class ElementBlock:
     def __len__(self) -> int:
         return len(self.ids)
 
+    def subset(self, s: slice) -> "ElementBlock":
+        """The elements ``s`` of this block (a batch for the element kernels)."""
+        return ElementBlock(self.kind, self.section, self.ids[s], self.conn[s],
+                            None if self.orientation is None else self.orientation[s])
+
 
 @dataclass
 class PointMasses:
