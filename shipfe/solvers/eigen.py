@@ -26,7 +26,7 @@ import scipy.sparse as sp
 
 from ..errors import SolverError
 from .factorization import (ShiftedPencil, SparseProduct, count_below, default_backend, factorize, gemm,
-                            shifted_matrix, single_threaded_blas)
+                            single_threaded_blas)
 
 #: default shift below zero, as a frequency: sigma = -(2 pi f)^2
 DEFAULT_SHIFT_HZ: float = 0.1
@@ -216,10 +216,7 @@ class LanczosWorkspace:
     def __init__(self, n: int, p: int, m_max: int) -> None:
         self.n, self.p, self.m_max = n, p, m_max
         self._thread: threading.Thread | None = None
-        self._allocate()
-
-    def _allocate(self) -> None:
-        n, p, m = self.n, self.p, self.m_max
+        m = m_max
         self.V = np.empty((n, m + p), order="F")
         self.T = np.empty((m + p, m + p))
         # the next solve's right-hand sides (M Q), M Q of the block before, W = OP Q, M W, two spares
@@ -480,8 +477,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
     Kop, Mop = SparseProduct(K), SparseProduct(M)   # products with blocks of vectors (MKL where it loads)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    # K - sigma M in PARDISO's form for each shift and Sturm bound, from one pattern
-    pencil = ShiftedPencil(K, M) if backend == "pardiso" and n > DENSE_LIMIT else None
+    # K - sigma M (its upper triangle, as PARDISO and MUMPS take it) for each shift and Sturm bound
+    pencil = ShiftedPencil(K, M)
     sigma = -hz_to_lambda(shift_hz)
     lower = None
     if f_range is not None:
@@ -528,8 +525,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         # for the first n modes the Sturm check refactors these factors' pattern at its bound
         reuse = f_range is None and sturm and backend == "pardiso"
         try:
-            fac = factorize(pencil.upper(sigma) if pencil is not None else shifted_matrix(K, M, sigma),
-                            backend=backend, positive_definite=(lower is None), sturm_reuse=reuse)
+            fac = factorize(pencil.upper(sigma), backend=backend, positive_definite=(lower is None),
+                            sturm_reuse=reuse)
         finally:
             if workspace is not None:
                 workspace.wait()

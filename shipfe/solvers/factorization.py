@@ -524,14 +524,12 @@ def factorize(A: "sp.spmatrix | UpperTriangle", backend: str = "auto", positive_
             return PardisoFactorization(A, positive_definite=False, iparm=IPARM_FOR_REUSE)
         return PardisoFactorization(A, positive_definite=positive_definite,
                                     iparm=IPARM_FOR_INERTIA if for_inertia_only else IPARM_FOR_SOLVES)
-    if isinstance(A, UpperTriangle):
-        A = A.full()
     if backend == "mumps":
         from .mumps import MumpsFactorization
 
         return MumpsFactorization(A, positive_definite=positive_definite)
     if backend == "superlu":
-        return SuperLUFactorization(A)
+        return SuperLUFactorization(A.full() if isinstance(A, UpperTriangle) else A)
     raise SolverError(f"unknown factorization backend {backend!r}; choose from auto, {', '.join(BACKENDS)}")
 
 
@@ -546,7 +544,7 @@ def shifted_matrix(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> sp.csr_matri
 
 class UpperTriangle:
     """A symmetric sparse matrix given by its upper triangle (CSR, sorted, every diagonal entry
-    in the structure): PARDISO's input, which :class:`PardisoFactorization` takes as it is."""
+    in the structure): the input of PARDISO and MUMPS, which take it as it is."""
 
     def __init__(self, U: sp.csr_matrix) -> None:
         self.U = U

@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import SolverError
-from .factorization import Factorization, Inertia, upper_triangle
+from .factorization import Factorization, Inertia, UpperTriangle, upper_triangle
 
 _SOURCE = Path(__file__).with_name("mumps_shim.c")
 _LIB: ctypes.CDLL | None = None
@@ -96,11 +96,12 @@ class MumpsFactorization(Factorization):
 
     backend = "mumps"
 
-    def __init__(self, A: sp.spmatrix, positive_definite: bool = False, ordering: int = ORDERING_AUTO) -> None:
+    def __init__(self, A: "sp.spmatrix | UpperTriangle", positive_definite: bool = False,
+                 ordering: int = ORDERING_AUTO) -> None:
         lib = _library()
         if lib is None:
             raise SolverError(f"MUMPS is not available: {_REASON}")
-        U = upper_triangle(A).tocoo()
+        U = (A.U if isinstance(A, UpperTriangle) else upper_triangle(A)).tocoo()
         self.n = U.shape[0]
         # MUMPS keeps pointers to these arrays: hold them as long as the instance lives
         self._irn = np.ascontiguousarray(U.row + 1, dtype=np.int32)
