@@ -149,9 +149,9 @@ def test_assembly_matches_plain_coo_sum():
 
 def test_shifted_pencil_matches_k_minus_sigma_m():
     """The pencil's upper triangle of K - sigma M equals the plain one, on K's own pattern when M's
-    lies inside it and on the union (with the diagonal added) when it does not; PARDISO's
+    lies inside it and on the union (with the diagonal added) when it does not; each backend's
     inertia of it equals the dense count."""
-    from shipfe.solvers.factorization import ShiftedPencil, count_below, pardiso_available
+    from shipfe.solvers.factorization import ShiftedPencil, available_backends, count_below
 
     rng = np.random.default_rng(9)
     n = 60
@@ -176,10 +176,10 @@ def test_shifted_pencil_matches_k_minus_sigma_m():
             assert np.all(U.U.diagonal() == (KK - sigma * MM).diagonal())
             assert np.all(np.diff(U.U.indptr) > 0)
             assert abs(U.full() - (KK - sigma * MM)).max() < 1e-13 * abs(KK).max()
-        if pardiso_available():
-            lam = sla.eigh(KK.toarray(), MM.toarray(), eigvals_only=True)
-            bound = 0.5 * (lam[9] + lam[10])
-            assert count_below(KK, MM, bound, "pardiso", pencil=P) == 10
+        lam = sla.eigh(KK.toarray(), MM.toarray(), eigvals_only=True)
+        bound = 0.5 * (lam[9] + lam[10])
+        for backend in available_backends():            # PARDISO and MUMPS take the triangle as it is
+            assert count_below(KK, MM, bound, backend, pencil=P) == 10, backend
 
 
 def test_upper_triangle_and_shift():
