@@ -5,9 +5,10 @@ Element blocks, springs and point masses couple the 6 DOFs of their nodes comple
 K and M are assembled on the node graph: the coupled node pairs are found once from the
 connectivity and fix the CSR structure (6x6 blocks on them); element matrices are computed
 in cache-sized batches and summed straight into the CSR data, six-entry runs at a time.
-Entries at round-off level (|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|)) are dropped.  The
-free-DOF matrices are principal submatrices taken in one pass (the full ones are returned
-unchanged when nothing is removed).
+K keeps the union of its elements' own patterns: an entry is dropped only where no element
+term rises above round-off (sum_e |K^e_ij| <= DROP_RTOL sqrt(|K_ii K_jj|)); M drops the
+entries that are themselves at that level.  The free-DOF matrices are principal
+submatrices taken in one pass (the full ones are returned unchanged when nothing is removed).
 """
 from __future__ import annotations
 
@@ -309,9 +310,10 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     which fixes the CSR structure (6x6 blocks on those pairs).  Element matrices, computed
     in batches of KERNEL_CHUNK, are summed straight into the CSR data (see
     :class:`_CsrLayout`); while every element mass has diagonal 6x6 node blocks (flat
-    shells, point masses without offset) only the block diagonals of M are held.  Entries
-    with |A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|) (exact zeros and the round-off residues of
-    terms that cancel between neighbouring elements) are dropped, see :func:`_compact`.
+    shells, point masses without offset) only the block diagonals of M are held.  The sums
+    of the |element terms| of K are held beside it: K keeps every entry that some element
+    contributes to (the union of the element patterns, cancelled sums included), M every
+    entry above round-off; see DROP_RTOL and :func:`_compact`.
     """
     nn = model.n_nodes
     n = nn * DOFS_PER_NODE
@@ -324,6 +326,7 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     d = DOFS_PER_NODE
     n_runs = lay.nnz // d
     Kd = np.zeros((n_runs, d)) if want_k else None
+    Ks = np.zeros((n_runs, d)) if want_k else None          # sums of |element terms|: K's support
     # mass: while every element mass has diagonal 6x6 node blocks (flat shells, lumped masses)
     # only the block diagonals are summed, one entry per run (a sixth of the memory)
     Mdiag, Md = np.zeros(n_runs), None
@@ -342,6 +345,7 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
             tg = lay.targets(src.rows[s], sl[s])
             if Ke is not None and Kd is not None:
                 _scatter_runs(Kd, tg, Ke, ones, arange)
+                _scatter_runs(Ks, tg, np.abs(Ke), ones, arange)
             if Me is None:
                 continue
             if Md is None:
@@ -363,19 +367,34 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     del Md, Mdiag
     K = None
     if want_k:
-        K = _compact(Kd, lay, np.where(has_diag, Kd.reshape(-1)[dpos], 0.0))
+        K = _compact(Kd, lay, np.where(has_diag, Kd.reshape(-1)[dpos], 0.0), support=Ks)
+    del Ks
     return K, M
 
 
-#: entries of the assembled K and M with |A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|) are dropped.
-#: Each A_ij is a sum of element terms bounded by sqrt(A^e_ii A^e_jj) (positive semi-definite
-#: element matrices), whose sum is at most sqrt(A_ii A_jj) (Cauchy-Schwarz): the summation
-#: itself leaves errors of a few 1e-16 of that, so an entry below 1e-14 of it is what is left
-#: of terms that cancel between neighbouring elements (in flat plating the membrane/bending
-#: couplings of the two sides of a node: about 15-20 % of the block pattern of K), not
-#: stiffness or mass.  Dropping them moves the elastic eigenvalues of free-free box girders
-#: and of the example tanker by < 3e-13 relative (first-order perturbation), less than
-#: summing the same element matrices in another order does.
+#: round-off level of the assembled matrices, relative to sqrt(|A_ii A_jj|).  Each element
+#: term satisfies |A^e_ij| <= sqrt(A^e_ii A^e_jj) (positive semi-definite element matrices), so
+#: sum_e |A^e_ij| <= sqrt(A_ii A_jj) (Cauchy-Schwarz), and the summation leaves errors of a few
+#: 1e-16 of that.
+#:
+#: K drops an entry only where sum_e |K^e_ij| is below this: exact zeros in every element, and
+#: terms that are round-off in every element (couplings that vanish in the element's own axes,
+#: left at 1e-17 by its rotation to global axes).  An entry whose element terms are real but
+#: cancel (in flat plating the membrane/bending couplings of the two sides of a node, about
+#: 15-20 % of the block pattern) is kept with its summed value: K's pattern is then the union
+#: of the element patterns, in which the DOFs of a node that play the same part (membrane,
+#: bending) keep the same neighbours.  The minimum-degree ordering of K - sigma M finds them
+#: as one supervariable, and on that pattern it runs faster and orders as well or better: on
+#: the 111,654-DOF CalculiX benchmark deck 13.3M factor entries instead of 16.3M with the
+#: cancelled entries dropped, analysis 0.16 s instead of 0.29 s; 5 % less fill on the 2 m
+#: tanker, the same fill on a 345k-DOF girder and the 4 m tanker, analysis 26-45 % faster on
+#: all four (benchmarks/README.md).
+#:
+#: M, whose entries only have to lie inside the pencil's pattern (K's), drops the entries with
+#: |M_ij| <= DROP_RTOL sqrt(|M_ii M_jj|).  On a box girder turned out of the global planes
+#: (5 % of K's entries and 39 % of M's are round-off there) the drop moves the elastic
+#: eigenvalues by 1.4e-16 relative (first-order perturbation), less than summing the same
+#: element matrices in another order does (tests/core/test_assembly_csr.py).
 DROP_RTOL: float = 1e-14
 
 
@@ -388,10 +407,13 @@ def _negligible(vals: np.ndarray, di: np.ndarray, dj: np.ndarray) -> np.ndarray:
 COMPACT_BATCH: int = 1 << 19
 
 
-def _compact(buf: np.ndarray, lay: _CsrLayout, diag: np.ndarray, width: int = DOFS_PER_NODE) -> sp.csr_matrix:
+def _compact(buf: np.ndarray, lay: _CsrLayout, diag: np.ndarray, width: int = DOFS_PER_NODE,
+             support: np.ndarray | None = None) -> sp.csr_matrix:
     """The CSR matrix of the data in ``buf`` (the full block layout; the matrix takes the
     buffer over, shrunk in place) without its exact zeros and negligible entries
-    (|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|), ``diag`` = A_ii).
+    (|A_ij| <= DROP_RTOL sqrt(|A_ii A_jj|), ``diag`` = A_ii).  With ``support`` (an array
+    shaped like ``buf``: the sums of the |element terms|) that test is on the support, and an
+    entry with support keeps its summed value, zero or not.
 
     One pass in batches of node rows: the batch's nonzero entries are found, moved down in
     ``data`` and their columns (computed per batch) written to a new array, of which only the
@@ -417,14 +439,16 @@ def _compact(buf: np.ndarray, lay: _CsrLayout, diag: np.ndarray, width: int = DO
         if p1 == p0:
             continue
         vals = data[p0:p1]
-        idx = np.flatnonzero(vals)
+        test = vals if support is None else support.reshape(-1)[p0:p1]
+        idx = np.flatnonzero(test)
         kv = vals[idx]
+        kt = kv if support is None else test[idx]
         kc = lay.columns(I0, I1, width)[idx]
-        small = np.flatnonzero(np.abs(kv) <= scale)
+        small = np.flatnonzero(np.abs(kt) <= scale)
         if len(small):
             starts = indptr_w[d * I0:d * I1 + 1] - p0                  # the batch's rows (in cache)
             row = d * I0 + np.searchsorted(starts, idx[small], side="right") - 1
-            neg = small[_negligible(kv[small], diag[row], diag[kc[small]])]
+            neg = small[_negligible(kt[small], diag[row], diag[kc[small]])]
             if len(neg):
                 keep = np.ones(len(kv), dtype=bool)
                 keep[neg] = False
@@ -437,7 +461,7 @@ def _compact(buf: np.ndarray, lay: _CsrLayout, diag: np.ndarray, width: int = DO
         w += m
     indptr = np.zeros(lay.n + 1, dtype=lay.idx_t)
     np.cumsum(row_nnz, out=indptr[1:])
-    del data, vals, idx, kv, kc
+    del data, vals, test, idx, kv, kt, kc
     vals, cols = _shrunk(buf, w), _shrunk(cols_out, w)
     A = sp.csr_matrix((vals, cols, indptr), shape=(lay.n, lay.n), copy=False)
     A.has_sorted_indices = True

@@ -1,6 +1,6 @@
-"""Direct CSR assembly (element matrices summed in place into the final layout) and the drop
-of round-off residues: same matrices as a plain COO sum of the same element matrices, and
-eigenvalues that the drop does not move."""
+"""Direct CSR assembly (element matrices summed in place into the final layout), K's pattern
+(the union of the element patterns) and the drop of round-off: same matrices as a plain COO
+sum of the same element matrices, and eigenvalues that the drop does not move."""
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -46,8 +46,9 @@ def warped_model() -> Model:
     return m
 
 
-def coo_sum(model: Model, lumped: bool = False):
-    """K, M as a plain COO sum (SciPy sums the duplicates) of every source's element matrices."""
+def coo_sum(model: Model, lumped: bool = False, absolute: bool = False):
+    """K, M as a plain COO sum (SciPy sums the duplicates) of every source's element matrices
+    (of their absolute values with ``absolute``: the support that K's pattern is tested on)."""
     n = 6 * model.n_nodes
     parts = {"K": ([], [], []), "M": ([], [], [])}
     for src in asm._sources(model, lumped, True):
@@ -59,7 +60,7 @@ def coo_sum(model: Model, lumped: bool = False):
             if A is not None:
                 parts[name][0].append(r)
                 parts[name][1].append(c)
-                parts[name][2].append(A.ravel())
+                parts[name][2].append(np.abs(A).ravel() if absolute else A.ravel())
     return [sp.coo_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(n, n)).tocsr()
             for r, c, v in (parts["K"], parts["M"])]
 
@@ -85,19 +86,26 @@ def test_csr_assembly_matches_plain_coo_sum(lumped, build):
     m = build()
     K, M = assemble_full(m, lumped=lumped)
     Kr, Mr = coo_sum(m, lumped)
-    for A, R in ((K, Kr), (M, Mr)):
+    Ks, _ = coo_sum(m, lumped, absolute=True)
+    # K is tested on its support (the sums of |element terms|), M on its own entries
+    for A, R, S in ((K, Kr, Ks), (M, Mr, Mr)):
         assert A.has_canonical_format and A.shape == R.shape
         d = R.diagonal()
         # kept entries differ by the summation order only: each entry is a sum of element terms
         # bounded by sqrt(A^e_ii A^e_jj), together by sqrt(A_ii A_jj) (Cauchy-Schwarz), so a few
         # 1e-16 of that; dropped ones are below DROP_RTOL of it by construction
         assert relative_entries(A - R, d).max() <= DROP_RTOL + 1e-15
-        # every stored entry is above the threshold, every clearly larger reference entry is stored
-        assert relative_entries(A, A.diagonal()).min() > DROP_RTOL
-        big = relative_entries(R, d) > 2 * DROP_RTOL
-        Rc = R.tocoo()
-        stored = set(zip(*A.nonzero()))
-        assert all((i, j) in stored for i, j in zip(Rc.row[big], Rc.col[big]))
+        # every stored entry has support above the threshold, every entry whose support is
+        # clearly larger is stored (cancelled sums of K included)
+        stored = A.copy()
+        stored.data[:] = 1.0
+        on_pattern = S.multiply(stored).tocsr()
+        assert on_pattern.nnz == A.nnz
+        assert relative_entries(on_pattern, d).min() > DROP_RTOL
+        big = relative_entries(S, d) > 2 * DROP_RTOL
+        Sc = S.tocoo()
+        where = set(zip(*stored.nonzero()))
+        assert all((i, j) in where for i, j in zip(Sc.row[big], Sc.col[big]))
     if 200 in m.node_ids:
         orphan = m.node_rows(np.array([200]))[0]
         assert K[6 * orphan:6 * orphan + 6].nnz == 0 and M[6 * orphan:6 * orphan + 6].nnz == 0
@@ -142,16 +150,25 @@ def reversed_elements(m: Model) -> Model:
     return m
 
 
+def rotated(m: Model, angle: float = 0.3) -> Model:
+    """The model turned about the z axis: its plating no longer lies in global planes, so the
+    rotation to global axes leaves the couplings that vanish in an element's own axes at
+    round-off (about 1e-17 of the diagonals) instead of exact zeros."""
+    c, s = np.cos(angle), np.sin(angle)
+    m.xyz[:] = m.xyz @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]).T
+    return m
+
+
 def test_dropping_round_off_does_not_move_eigenvalues(monkeypatch):
-    """Free-free box girder like the benchmark's (flat plating: the residues are cancelling
-    membrane/bending couplings of neighbouring elements, ~15 % of K's entries): the dropped
-    entries move the elastic eigenvalues by less than 1e-12 (measured ~7e-14)."""
-    m = build_box_girder(BoxGirder())
+    """Free-free box girder like the benchmark's, turned out of the global planes: the drop
+    removes the element terms left at round-off by the rotation (~5 % of K's entries, more of
+    M's), which move the elastic eigenvalues by less than 1e-12."""
+    m = rotated(build_box_girder(BoxGirder()))
     s = assemble_system(m)
     monkeypatch.setattr(asm, "DROP_RTOL", 0.0)
     s0 = assemble_system(m)
     assert np.array_equal(s.dofmap.free, s0.dofmap.free)
-    assert s0.K.nnz - s.K.nnz > 0.1 * s0.K.nnz
+    assert s0.K.nnz - s.K.nnz > 0.02 * s0.K.nnz and s0.M.nnz - s.M.nnz > 0.1 * s0.M.nnz
     lam, shift = first_order_shifts(s, s0, k=14, sigma=-10.0)
     elastic = lam > 1.0                                                 # rigid-body modes ~1e-8
     assert elastic.sum() == 8
@@ -163,7 +180,7 @@ def test_drop_is_below_the_summation_round_off(monkeypatch):
     (x^T diag(K) x >> x^T K x): the drop moves them less than merely summing the element
     matrices in another order does."""
     def girder():
-        m = build_box_girder(BoxGirder(nx=24, ny=3, nz=3, diaphragm_every=3))
+        m = rotated(build_box_girder(BoxGirder(nx=24, ny=3, nz=3, diaphragm_every=3)))
         m.fix(m.node_ids[:12], range(6))
         return m
 
@@ -171,17 +188,36 @@ def test_drop_is_below_the_summation_round_off(monkeypatch):
     monkeypatch.setattr(asm, "DROP_RTOL", 0.0)
     s0 = assemble_system(girder())
     s_rev = assemble_system(reversed_elements(girder()))
+    assert s0.K.nnz > s.K.nnz                                          # something was dropped
     _, drop = first_order_shifts(s, s0, k=8, sigma=0.0)
     _, order = first_order_shifts(s, s_rev, k=8, sigma=0.0)
     assert drop.max() < 1e-11 and drop.max() < order.max()
 
 
-def test_drop_removes_exact_cancellations_of_flat_neighbours():
-    """In a flat plate the membrane/bending couplings of neighbouring elements cancel to
-    round-off in global axes; those residues are gone, real couplings stay."""
+def test_cancellations_of_flat_neighbours_stay_in_the_pattern():
+    """In flat plating the membrane/bending couplings of neighbouring elements cancel to
+    round-off in global axes: those entries stay (with their summed values), so that the three
+    membrane DOFs of a plating node, and its three bending DOFs, have the same neighbours (one
+    supervariable each for the minimum-degree ordering)."""
     m = build_box_girder(BoxGirder(nx=8, ny=2, nz=2))
     K, _ = assemble_full(m)
     Kr, _ = coo_sum(m)
-    rel = relative_entries(Kr, Kr.diagonal())
-    tiny = (rel > 0) & (rel <= DROP_RTOL)
-    assert tiny.sum() > 0 and K.nnz == Kr.nnz - tiny.sum() - np.sum(Kr.data == 0)
+    Ks, _ = coo_sum(m, absolute=True)
+    d = Kr.diagonal()
+    cancelled = (relative_entries(Kr, d) <= DROP_RTOL) & (relative_entries(Ks, d) > DROP_RTOL)
+    Rc = Kr.tocoo()
+    assert cancelled.sum() > 0.1 * K.nnz
+    stored = {(i, j) for i, j in zip(K.tocoo().row, K.tocoo().col)}
+    assert all((i, j) in stored for i, j in zip(Rc.row[cancelled], Rc.col[cancelled]))
+    # nodes of the bottom plating (z = 0) that no other element touches: membrane ux, uy, rz
+    # and bending uz, rx, ry
+    rows = [m.node_rows(b.conn) for b in m.blocks]
+    flat = [np.all(np.isclose(m.xyz[r, 2], 0.0), axis=1) for r in rows]
+    on_bottom = np.unique(np.concatenate([r[f].ravel() for r, f in zip(rows, flat)]))
+    elsewhere = np.unique(np.concatenate([r[~f].ravel() for r, f in zip(rows, flat)]))
+    inner = np.setdiff1d(on_bottom, elsewhere)
+    assert len(inner) >= 3
+    for node in inner:
+        for group in ((0, 1, 5), (2, 3, 4)):
+            cols = [frozenset(K.indices[K.indptr[r]:K.indptr[r + 1]]) for r in 6 * node + np.array(group)]
+            assert cols[0] == cols[1] == cols[2]
