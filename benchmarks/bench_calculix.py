@@ -178,8 +178,8 @@ def run_ccx(deck: Path, timeout: float) -> tuple[float, np.ndarray]:
 
 def run_shipfe(deck: Path, timeout: float) -> tuple[float, dict]:
     out = deck.with_name(deck.stem + "_shipfe.json")
-    cmd = [sys.executable, "-c", "import sys; from shipfe.cli.main import main; sys.exit(main())",
-           "modes", str(deck), "-n", "20", "--json", str(out)]
+    # python -m shipfe: the installed command, run from this checkout
+    cmd = [sys.executable, "-m", "shipfe", "modes", str(deck), "-n", "20", "--json", str(out)]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     wall, cp = run_timed(cmd, deck.parent, timeout, env=env)
     if cp.returncode != 0:

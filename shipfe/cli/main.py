@@ -2,13 +2,17 @@
 
 Subcommands live in their own modules, each with ``add_parser(subparsers)`` and
 ``run(args) -> int``; this module only collects them and turns shipfe errors into
-one-line messages (exit code 2) instead of tracebacks.
+one-line messages (exit code 2) instead of tracebacks.  The installed command (and
+``python -m shipfe``) is :func:`console`: :func:`main` after one process setting,
+:func:`reuse_freed_memory`, which only a process of its own should make.
 """
 from __future__ import annotations
 
 import argparse
+import ctypes
 import importlib
 import logging
+import os
 import sys
 import warnings
 
@@ -33,6 +37,36 @@ def build_parser() -> argparse.ArgumentParser:
             raise
         module.add_parser(sub)
     return parser
+
+
+#: glibc's malloc serves allocations below this from its heap, not from fresh mmap'd pages
+REUSE_BELOW_BYTES: int = 256 * 2**20
+#: and keeps up to this much free memory at the top of its heap instead of returning it
+KEEP_FREE_BYTES: int = 2**31 - 1
+
+
+def reuse_freed_memory() -> bool:
+    """Let the C allocator reuse the memory that numpy arrays free instead of returning it
+    to the system (glibc's ``mallopt``: M_MMAP_THRESHOLD, M_TRIM_THRESHOLD); True where applied.
+
+    By default glibc serves each allocation above a threshold (128 KB, rising to at most
+    32 MB as such blocks are freed) from newly mapped pages and unmaps them when it is
+    freed, so every large temporary of the assembly and the solvers pays the first-touch
+    page faults of new memory again.  On the virtual machines measured that was 0.3-0.9 s of
+    system time in a 3-4 s modal solve of 111k DOF (125k page faults); with the memory reused
+    it is 0.2 s (75k faults), for 1.3 % more peak memory (benchmarks/README.md).  Arrays above REUSE_BELOW_BYTES (a 1M-DOF Lanczos basis)
+    keep their own mappings, so large runs keep returning them.  Skipped where any
+    ``MALLOC_*`` variable is set (the user's own tuning) and on other C libraries.
+    """
+    if not sys.platform.startswith("linux") or any(k.startswith("MALLOC_") for k in os.environ):
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes, mallopt.restype = (ctypes.c_int, ctypes.c_int), ctypes.c_int
+    m_trim_threshold, m_mmap_threshold = -1, -3
+    return bool(mallopt(m_mmap_threshold, REUSE_BELOW_BYTES) and mallopt(m_trim_threshold, KEEP_FREE_BYTES))
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
@@ -62,5 +96,11 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def console() -> int:
+    """The ``shipfe`` command: :func:`main` in a process of its own."""
+    reuse_freed_memory()
+    return main()
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(console())

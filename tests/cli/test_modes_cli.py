@@ -92,3 +92,62 @@ def test_lanczos_variants_agree(run_modes, tmp_path):
     np.testing.assert_allclose(fb[:6], fa[:6], atol=1e-4)
     np.testing.assert_allclose(fb[6:], fa[6:], rtol=1e-8)
     assert fa[6] > 1.0
+
+
+def _python(code_or_args, env_extra=None, drop_malloc=True):
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if not (drop_malloc and k.startswith("MALLOC_"))}
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), env.get("PYTHONPATH", "")])
+    env.update(env_extra or {})
+    args = ["-c", code_or_args] if isinstance(code_or_args, str) else code_or_args
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, env=env, cwd=REPO, timeout=300)
+
+
+def test_python_m_shipfe_is_the_command(run_modes, tmp_path):
+    """``python -m shipfe`` (the console entry, with its allocator setting) gives the same
+    modes as main() in this process: the setting changes where memory comes from, not results."""
+    rc, out = run_modes
+    cp = _python(["-m", "shipfe", "modes", str(DECK), "-n", "10", "--json", str(tmp_path / "p.json")])
+    assert cp.returncode == 0, cp.stderr
+    a = json.loads((out / "m.json").read_text())["frequencies_hz"]
+    b = json.loads((tmp_path / "p.json").read_text())["frequencies_hz"]
+    a, b = np.array(a), np.array(b)
+    rigid = np.abs(a) < 1e-3                       # rigid-body modes: round-off, ~1e-5 Hz either way
+    assert rigid.sum() == 6 and np.all(np.abs(b[rigid]) < 1e-3)
+    # elastic modes: the same arithmetic up to the order of MKL's threaded sums (~1e-13)
+    np.testing.assert_allclose(b[~rigid], a[~rigid], rtol=1e-10)
+
+
+FAULTS_OF_A_SECOND_64MB_ARRAY = """
+import resource, numpy as np
+from shipfe.cli.main import reuse_freed_memory
+applied = reuse_freed_memory() if {apply} else False
+a = np.ones(8 * 2**20); del a                  # 64 MB written, then freed
+f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+b = np.ones(8 * 2**20)                         # written again
+print(applied, resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0)
+"""
+
+
+@pytest.mark.skipif(not __import__("sys").platform.startswith("linux"), reason="glibc's mallopt")
+def test_reuse_freed_memory_saves_the_page_faults_of_a_second_array():
+    """A freed 64 MB array's pages serve the next one: without the setting the second array
+    faults in new pages (16k with 4 KB pages, ~500 where numpy's huge-page request is granted),
+    with it almost none (a tenth is asked for)."""
+    plain = _python(FAULTS_OF_A_SECOND_64MB_ARRAY.format(apply=False))
+    tuned = _python(FAULTS_OF_A_SECOND_64MB_ARRAY.format(apply=True))
+    assert plain.returncode == 0 and tuned.returncode == 0, plain.stderr + tuned.stderr
+    applied, faults_tuned = tuned.stdout.split()
+    _, faults_plain = plain.stdout.split()
+    if applied != "True":
+        pytest.skip("not glibc: mallopt unavailable")
+    assert int(faults_tuned) < 0.1 * max(int(faults_plain), 1) or int(faults_plain) < 100
+
+
+def test_reuse_freed_memory_leaves_the_users_malloc_settings_alone():
+    cp = _python("from shipfe.cli.main import reuse_freed_memory; print(reuse_freed_memory())",
+                 env_extra={"MALLOC_ARENA_MAX": "2"}, drop_malloc=False)
+    assert cp.returncode == 0 and cp.stdout.strip() == "False"
