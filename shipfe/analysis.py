@@ -109,7 +109,7 @@ def modal_analysis(model: Model, n_modes: int | None = None, f_range: tuple[floa
     eigen = solve_modes(system.K, system.M, n_modes=n_modes, f_range=f_range, shift_hz=shift_hz,
                         backend=backend, sturm=sturm, method=method)
     t2 = time.perf_counter()
-    mass = mass_summary(model, mass_matrix)
+    mass = mass_summary(model, mass_matrix, system.element_masses)
     rows = _mode_rows(system, eigen)
     timings = {"assembly_s": t1 - t0, **{k: v for k, v in eigen.timings.items()}, "total_s": time.perf_counter() - t0,
                "eigen_total_s": t2 - t1}

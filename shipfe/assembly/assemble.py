@@ -78,6 +78,9 @@ class AssembledSystem:
     M_full: sp.csr_matrix
     dofmap: DofMap
     T: sp.csr_matrix | None = None
+    #: per element block of the model, each element's mass (the sum of its ux-ux mass
+    #: entries), taken from the element matrices as they were assembled
+    element_masses: list[np.ndarray] | None = None
 
     @property
     def n_free(self) -> int:
@@ -109,7 +112,7 @@ class AssembledSystem:
         """The same system with a full-DOF mass matrix (hydrodynamic added mass) added to M."""
         M_full = (self.M_full + self.to_independent(A_full)).tocsr()
         return AssembledSystem(self.K, principal_submatrix(M_full, self.dofmap.free), self.K_full, M_full,
-                               self.dofmap, self.T)
+                               self.dofmap, self.T, self.element_masses)
 
 
 #: elements per call of an element kernel: batches of this size keep the kernels'
@@ -127,11 +130,12 @@ class _Source:
     rows: np.ndarray
     matrices: object
     chunk: int = KERNEL_CHUNK
+    block: int | None = None          # index of the model's element block it comes from
 
 
 def _sources(model: Model, lumped: bool, want_k: bool) -> list[_Source]:
     out: list[_Source] = []
-    for block in model.blocks:
+    for b, block in enumerate(model.blocks):
         if len(block) == 0:
             continue
         rows = model.node_rows(block.conn, f"{block.kind} block {block.section!r}")
@@ -140,7 +144,7 @@ def _sources(model: Model, lumped: bool, want_k: bool) -> list[_Source]:
             Ke, Me = block_matrices(model, block.subset(s), lumped=lumped, want_k=want_k)
             return (Ke if want_k else None), Me
 
-        out.append(_Source(rows, mats))
+        out.append(_Source(rows, mats, block=b))
     sp_ = model.springs
     if len(sp_) and want_k:
         grounded = sp_.node2 == GROUND
@@ -302,8 +306,11 @@ def _scatter_runs(data6: np.ndarray, targets: np.ndarray, mats: np.ndarray, ones
         data6[u] += (P @ X).reshape((len(u),) + data6.shape[1:])
 
 
-def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tuple[sp.csr_matrix | None, sp.csr_matrix]:
-    """Full K (or None) and M over all 6 x n_nodes DOFs, before constraints.
+def assemble_full(model: Model, lumped: bool = False, want_k: bool = True,
+                  element_masses: list[np.ndarray] | None = None) -> tuple[sp.csr_matrix | None, sp.csr_matrix]:
+    """Full K (or None) and M over all 6 x n_nodes DOFs, before constraints.  ``element_masses``:
+    a list that receives, per element block of the model, each element's mass (the sum of
+    its ux-ux mass entries), for the mass summary.
 
     Assembled on the node graph: the node pairs that any element couples are found once
     from the connectivity (one sort of n_el k^2 keys, not of n_el (6k)^2 DOF triplets),
@@ -319,6 +326,8 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     n = nn * DOFS_PER_NODE
     sources = _sources(model, lumped, want_k)
     if not sources:
+        if element_masses is not None:
+            element_masses[:] = [np.zeros(len(block)) for block in model.blocks]
         empty = sp.csr_matrix((n, n))
         return (empty.copy() if want_k else None), empty
     ptr, J, slots = _node_block_pattern(sources, nn)
@@ -335,6 +344,7 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
     arange = np.arange(m_max + 1, dtype=lay.idx_t)
     ar = np.arange(d)
     diag_slot = np.full(nn, -1, dtype=np.int64)
+    masses: dict[int, list[np.ndarray]] = {}
     for src, sl in zip(sources, slots):
         k = src.rows.shape[1]
         ii = np.arange(k)
@@ -348,6 +358,8 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
                 _scatter_runs(Ks, tg, np.abs(Ke), ones, arange)
             if Me is None:
                 continue
+            if src.block is not None and element_masses is not None:
+                masses.setdefault(src.block, []).append(Me[:, 0::d, 0::d].sum(axis=(1, 2)))
             if Md is None:
                 c = len(Me)
                 bd = Me.reshape(c, k, d, k, d)[:, :, ar, :, ar]          # (6, c, k, k): entries (a, a)
@@ -358,6 +370,9 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True) -> tu
                 Md[np.arange(n_runs), lay.run_offsets()] = Mdiag
                 Mdiag = None
             _scatter_runs(Md, tg, Me, ones, arange)
+    if element_masses is not None:
+        element_masses[:] = [np.concatenate(masses[b]) if b in masses else np.zeros(len(block))
+                             for b, block in enumerate(model.blocks)]
     has_diag = np.repeat(diag_slot >= 0, d)
     dpos = lay.diagonal_positions(np.maximum(diag_slot, 0))
     if Md is None:
@@ -509,7 +524,8 @@ def assemble_system(model: Model, lumped: bool = False, validate: bool = True) -
     """
     if validate:
         model.validate()
-    K, M = assemble_full(model, lumped=lumped)
+    element_masses: list[np.ndarray] = []
+    K, M = assemble_full(model, lumped=lumped, element_masses=element_masses)
     n = K.shape[0]
     T, dependent = constraint_transformation(model)
     if T is not None:
@@ -537,7 +553,7 @@ def assemble_system(model: Model, lumped: bool = False, validate: bool = True) -
     dofmap = DofMap(model.node_ids.copy(), free, constrained, unstiffened, mdiag[unstiffened], dependent)
     Kf = principal_submatrix(K, free)
     Mf = principal_submatrix(M, free)
-    return AssembledSystem(Kf, Mf, K, M, dofmap, T)
+    return AssembledSystem(Kf, Mf, K, M, dofmap, T, element_masses)
 
 
 def constraint_transformation(model: Model) -> tuple[sp.csr_matrix | None, np.ndarray]:

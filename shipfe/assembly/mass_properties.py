@@ -66,17 +66,22 @@ def _translational_masses(model: Model, block: ElementBlock) -> np.ndarray:
     return np.concatenate(parts)
 
 
-def mass_summary(model: Model, M_full: sp.spmatrix | None = None) -> MassSummary:
-    """Total mass, centre of gravity, mass per element kind and per element set."""
+def mass_summary(model: Model, M_full: sp.spmatrix | None = None,
+                 element_masses: list[np.ndarray] | None = None) -> MassSummary:
+    """Total mass, centre of gravity, mass per element kind and per element set.
+    ``element_masses``: each element's mass per block, as the assembly gives them
+    (:attr:`AssembledSystem.element_masses`); computed from the element matrices otherwise."""
     if M_full is None:
         _, M_full = assemble_full(model, want_k=False)
+    if element_masses is not None and len(element_masses) != len(model.blocks):
+        element_masses = None
     total, cog = mass_of_matrix(M_full, model.xyz)
     by_kind: dict[str, float] = {}
     ids_parts, mass_parts = [], []
-    for block in model.blocks:
+    for b, block in enumerate(model.blocks):
         if len(block) == 0:
             continue
-        m_el = _translational_masses(model, block)
+        m_el = element_masses[b] if element_masses is not None else _translational_masses(model, block)
         by_kind[block.kind] = by_kind.get(block.kind, 0.0) + float(m_el.sum())
         ids_parts.append(block.ids)
         mass_parts.append(m_el)

@@ -12,8 +12,16 @@ def test_box_girder_mass_and_cog(lumped):
     m = build_box_girder(g)
     from shipfe.assembly.assemble import assemble_full
 
-    _, M = assemble_full(m, lumped=lumped, want_k=False)
+    masses = []
+    _, M = assemble_full(m, lumped=lumped, want_k=False, element_masses=masses)
     s = mass_summary(m, M)
+    # the element masses the assembly hands over give the same summary as recomputing them
+    # (the same element matrices; lumped ones hold the same mass): round-off only
+    s_asm = mass_summary(m, M, masses)
+    assert [len(a) for a in masses] == [len(b) for b in m.blocks]
+    for name, value in s.by_element_set.items():
+        assert s_asm.by_element_set[name] == pytest.approx(value, rel=1e-12, abs=1e-9)
+    assert s_asm.by_kind == pytest.approx(s.by_kind, rel=1e-12)
     plating = g.rho * g.thickness * 2 * (g.breadth + g.depth) * g.length
     girder_A = 2 * 0.2 * 0.02 + (0.6 - 0.04) * 0.012
     girder = g.rho * girder_A * g.length
