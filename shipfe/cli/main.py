@@ -52,9 +52,11 @@ def reuse_freed_memory() -> bool:
     By default glibc serves each allocation above a threshold (128 KB, rising to at most
     32 MB as such blocks are freed) from newly mapped pages and unmaps them when it is
     freed, so every large temporary of the assembly and the solvers pays the first-touch
-    page faults of new memory again.  On the virtual machines measured that was 0.3-0.9 s of
-    system time in a 3-4 s modal solve of 111k DOF (125k page faults); with the memory reused
-    it is 0.2 s (75k faults), for 1.3 % more peak memory (benchmarks/README.md).  Arrays above REUSE_BELOW_BYTES (a 1M-DOF Lanczos basis)
+    page faults of new memory again.  On the virtual machines measured, in six alternated
+    runs of a 111k-DOF modal solve, that was 0.55 s of system time (median; 122k page faults)
+    against 0.22 s (73k) with the memory reused, and 3.38 s against 3.12 s in all; peak
+    memory 1.3 % higher.  At 1M DOF two pairs of runs were within the machine's noise
+    (34.4 / 37.1 s against 38.3 / 34.3 s), peak memory 4 % higher (benchmarks/README.md).  Arrays above REUSE_BELOW_BYTES (a 1M-DOF Lanczos basis)
     keep their own mappings, so large runs keep returning them.  Skipped where any
     ``MALLOC_*`` variable is set (the user's own tuning) and on other C libraries.
     """
