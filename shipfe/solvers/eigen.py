@@ -102,14 +102,17 @@ def _dense_modes(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> tuple[np.ndarr
     return lam[order], X[:, keep][:, order]
 
 
-def _certify(K, M, lam, X, sigma) -> tuple[np.ndarray, np.ndarray, float]:
+def _certify(K, M, lam, X, sigma, products: tuple[np.ndarray, np.ndarray] | None = None
+             ) -> tuple[np.ndarray, np.ndarray, float]:
     """Mass-normalise the modes, and give each its relative residual and the set its largest
     off-diagonal of Phi^T M Phi.  K and M: sparse matrices or :class:`SparseProduct` s (MKL's
     sparse BLAS, either memory order); without MKL, row-major copies (scipy's sparse times
-    many vectors is ~3x faster that way).  In place, so that at most three n x m arrays are alive."""
+    many vectors is ~3x faster that way).  ``products``: (K X, M X) where the caller has them
+    (the Rayleigh-Ritz step); they are overwritten.  In place, so that at most three n x m
+    arrays are alive."""
     fast = isinstance(K, SparseProduct) and K.uses_mkl
     X = np.array(X, order="K" if fast else "C", dtype=float)
-    MX = M @ X
+    KX, MX = products if products is not None else (None, M @ X)
     gm = np.einsum("ij,ij->j", X, MX)
     if np.any(gm <= 0):
         raise SolverError("a computed mode has zero or negative generalized mass (M is not positive "
@@ -119,7 +122,10 @@ def _certify(K, M, lam, X, sigma) -> tuple[np.ndarray, np.ndarray, float]:
     MX *= s
     G = X.T @ MX
     off = G - np.diag(np.diag(G))
-    KX = K @ X
+    if KX is None:
+        KX = K @ X
+    else:
+        KX *= s
     denom = np.maximum(np.linalg.norm(KX, axis=0), abs(sigma) * np.linalg.norm(MX, axis=0))
     MX *= lam
     KX -= MX
@@ -432,13 +438,18 @@ def block_lanczos(solve, M, k: int, block: int | None = None, max_basis: int | N
         cur, m = m, m + q
 
 
-def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Rayleigh-Ritz of the pencil (K, M) on span(X): the eigenpairs of X^T K X z = lambda X^T M X z,
     whose vectors X z are M-orthonormal to round-off whatever orthogonality X had lost.
     K and M: sparse matrices or :class:`SparseProduct` s.  X^T M X = L L^T (Cholesky; it is
-    close to I), then the standard problem L^-1 X^T K X L^-T u = lambda u, z = L^-T u."""
-    A = X.T @ (K @ X)
-    Bm = X.T @ (M @ X)
+    close to I), then the standard problem L^-1 X^T K X L^-T u = lambda u, z = L^-T u.
+    Returns (lambda, X Z, K X Z, M X Z), all three in place of X and of the products K X, M X
+    formed here: the residuals need K and M times the Ritz vectors, which then cost two small
+    products instead of two sparse ones, and no n x k array beyond those three."""
+    KX = K @ X
+    A = X.T @ KX
+    MX = M @ X
+    Bm = X.T @ MX
     A, Bm = 0.5 * (A + A.T), 0.5 * (Bm + Bm.T)
     try:
         Linv = np.linalg.inv(np.linalg.cholesky(Bm))
@@ -448,7 +459,9 @@ def _rayleigh_ritz(K, M, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     C = Linv @ A @ Linv.T
     lam, U = np.linalg.eigh(0.5 * (C + C.T))
     Z = Linv.T @ U
-    return lam, gemm(np.asfortranarray(X), np.asfortranarray(Z))
+    k = X.shape[1]
+    rows = np.empty((min(UPDATE_ROWS, X.shape[0]), k), order="F")
+    return lam, *(_update_in_place(A_, k, Z, rows) for A_ in (X, KX, MX))
 
 
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
@@ -506,6 +519,7 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
     extra = max(3, n_want // 10)
     t1 = time.perf_counter()
     fac = None
+    products = None                 # K X and M X of the Ritz vectors, where the Rayleigh-Ritz gives them
     if n <= DENSE_LIMIT or n_want + extra >= n - 1:
         lam, X = _dense_modes(K, M, -hz_to_lambda(shift_hz))
         if lower is not None:
@@ -544,7 +558,8 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                 X = np.array(X, order="F")
                 del workspace
                 release()                            # before the Rayleigh-Ritz: less peak memory
-                lam, X = _rayleigh_ritz(Kop, Mop, X)
+                lam, X, KX, MX = _rayleigh_ritz(Kop, Mop, X)
+                products = (KX, MX)
             timings.update({f"lanczos_{a}": float(b) for a, b in stats.items()})
         else:
             import scipy.sparse.linalg as spla   # ARPACK: here, not at import
@@ -560,7 +575,10 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
                                   "try fewer modes or a range") from None
             release()
         order = np.argsort(lam)
-        lam, X = lam[order], X[:, order]
+        if np.any(order != np.arange(len(order))):      # (the Rayleigh-Ritz gives them sorted)
+            lam, X = lam[order], X[:, order]
+            if products is not None:
+                products = tuple(P[:, order] for P in products)
         used = backend
     timings["eigensolution_s"] = time.perf_counter() - t1
 
@@ -569,10 +587,13 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int | None = None,
         sel = (lam < hz_to_lambda(f_range[1]))
         if lower is not None:
             sel &= lam >= lower
-        lam_ret, X_ret = lam[sel], X[:, sel]
+        keep = sel
     else:
-        lam_ret, X_ret = lam[:n_want], X[:, :n_want]
-    X_ret, residuals, orth = _certify(Kop, Mop, lam_ret, X_ret, sigma if sigma != 0 else -1.0)
+        keep = slice(0, n_want)
+    lam_ret, X_ret = lam[keep], X[:, keep]
+    if products is not None:
+        products = tuple(P[:, keep] for P in products)
+    X_ret, residuals, orth = _certify(Kop, Mop, lam_ret, X_ret, sigma if sigma != 0 else -1.0, products)
 
     t2 = time.perf_counter()
     if not sturm:

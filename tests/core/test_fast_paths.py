@@ -112,6 +112,34 @@ def test_basis_update_in_place_and_workspace():
     np.testing.assert_array_equal(X1, X2)
 
 
+def test_rayleigh_ritz_products_give_the_residuals_of_fresh_products():
+    """The Rayleigh-Ritz step hands K X Z and M X Z (updated in place) to the residuals instead
+    of fresh sparse products of the Ritz vectors: the same modes, residuals and orthogonality,
+    to round-off (sums of k terms in another order)."""
+    from shipfe.solvers.eigen import _certify, _rayleigh_ritz
+
+    rng = np.random.default_rng(5)
+    n, k = 400, 7
+    K = (sp.diags([-np.ones(n - 1), 2.0 + rng.random(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4).tocsr()
+    M = sp.diags(1.0 + rng.random(n)).tocsr()
+    lam_ref, X_ref = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[0, k - 1])
+    # a basis close to the lowest modes, as the Lanczos leaves it
+    X = np.asfortranarray(X_ref + 1e-6 * rng.standard_normal((n, k)))
+    lam, Xr, KX, MX = _rayleigh_ritz(K, M, X.copy(order="F"))
+    np.testing.assert_allclose(KX, K @ Xr, rtol=0, atol=1e-12 * np.abs(K @ Xr).max())
+    np.testing.assert_allclose(MX, M @ Xr, rtol=0, atol=1e-12 * np.abs(M @ Xr).max())
+    X1, r1, o1 = _certify(K, M, lam, Xr.copy(), -1.0)
+    X2, r2, o2 = _certify(K, M, lam, Xr.copy(), -1.0, products=(KX, MX))
+    np.testing.assert_allclose(X2, X1, rtol=0, atol=1e-13 * np.abs(X1).max())
+    # residuals here are ~1e-12 (the basis was 1e-6 off), so the round-off of the two ways of
+    # forming K x counts for a few 1e-16 of ||K x||
+    np.testing.assert_allclose(r2, r1, rtol=0, atol=1e-14)
+    assert abs(o1 - o2) < 1e-14
+    # Ritz values of the perturbed basis: second order in its 1e-6 offset, times the ratio of
+    # the largest eigenvalue (~4e4, the offset's random high-frequency part) to these (~2e3)
+    np.testing.assert_allclose(lam, lam_ref, rtol=1e-7)
+
+
 def test_assembly_matches_plain_coo_sum():
     """Node-block assembly against a plain COO sum of the same element matrices."""
     from shipfe.assembly.element_matrices import block_matrices
