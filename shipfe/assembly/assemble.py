@@ -12,6 +12,7 @@ submatrices taken in one pass (the full ones are returned unchanged when nothing
 """
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -345,31 +346,45 @@ def assemble_full(model: Model, lumped: bool = False, want_k: bool = True,
     ar = np.arange(d)
     diag_slot = np.full(nn, -1, dtype=np.int64)
     masses: dict[int, list[np.ndarray]] = {}
-    for src, sl in zip(sources, slots):
-        k = src.rows.shape[1]
-        ii = np.arange(k)
-        diag_slot[src.rows.reshape(-1)] = sl[:, ii, ii].reshape(-1)
-        for a in range(0, len(src.rows), src.chunk):
-            s = slice(a, a + src.chunk)
-            Ke, Me = src.matrices(s)
-            tg = lay.targets(src.rows[s], sl[s])
-            if Ke is not None and Kd is not None:
-                _scatter_runs(Kd, tg, Ke, ones, arange)
-                _scatter_runs(Ks, tg, np.abs(Ke), ones, arange)
-            if Me is None:
-                continue
-            if src.block is not None and element_masses is not None:
-                masses.setdefault(src.block, []).append(Me[:, 0::d, 0::d].sum(axis=(1, 2)))
-            if Md is None:
-                c = len(Me)
-                bd = Me.reshape(c, k, d, k, d)[:, :, ar, :, ar]          # (6, c, k, k): entries (a, a)
-                if np.count_nonzero(bd) == np.count_nonzero(Me):
-                    _scatter_runs(Mdiag, tg, bd.transpose(1, 2, 0, 3), ones, arange)
-                    continue
-                Md = np.zeros((n_runs, d))                               # full blocks from here on
-                Md[np.arange(n_runs), lay.run_offsets()] = Mdiag
-                Mdiag = None
-            _scatter_runs(Md, tg, Me, ones, arange)
+
+    def scatter(k: int, tg: np.ndarray, Ke: np.ndarray | None, Me: np.ndarray | None) -> None:
+        """Sum one batch's element matrices into the CSR data (in batch order, one at a time)."""
+        nonlocal Mdiag, Md
+        if Ke is not None and Kd is not None:
+            _scatter_runs(Kd, tg, Ke, ones, arange)
+            _scatter_runs(Ks, tg, np.abs(Ke), ones, arange)
+        if Me is None:
+            return
+        if Md is None:
+            c = len(Me)
+            bd = Me.reshape(c, k, d, k, d)[:, :, ar, :, ar]          # (6, c, k, k): entries (a, a)
+            if np.count_nonzero(bd) == np.count_nonzero(Me):
+                _scatter_runs(Mdiag, tg, bd.transpose(1, 2, 0, 3), ones, arange)
+                return
+            Md = np.zeros((n_runs, d))                               # full blocks from here on
+            Md[np.arange(n_runs), lay.run_offsets()] = Mdiag
+            Mdiag = None
+        _scatter_runs(Md, tg, Me, ones, arange)
+
+    # the sums (SciPy's C kernel, which lets go of the GIL) run in a second thread, one batch
+    # behind the element kernels of the next: each batch's matrices are its own arrays
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="shipfe-assembly") as pool:
+        pending = None
+        for src, sl in zip(sources, slots):
+            k = src.rows.shape[1]
+            ii = np.arange(k)
+            diag_slot[src.rows.reshape(-1)] = sl[:, ii, ii].reshape(-1)
+            for a in range(0, len(src.rows), src.chunk):
+                s = slice(a, a + src.chunk)
+                Ke, Me = src.matrices(s)
+                tg = lay.targets(src.rows[s], sl[s])
+                if Me is not None and src.block is not None and element_masses is not None:
+                    masses.setdefault(src.block, []).append(Me[:, 0::d, 0::d].sum(axis=(1, 2)))
+                if pending is not None:
+                    pending.result()
+                pending = pool.submit(scatter, k, tg, Ke, Me)
+        if pending is not None:
+            pending.result()
     if element_masses is not None:
         element_masses[:] = [np.concatenate(masses[b]) if b in masses else np.zeros(len(block))
                              for b, block in enumerate(model.blocks)]
