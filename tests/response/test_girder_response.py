@@ -48,8 +48,14 @@ def test_reciprocity_maxwell_betti(girder):
         r = frequency_response(system, F, [4.0, 11.0, 17.0], DAMP, method, out_dofs=np.array([da, db]))
         h_ba = r.x[:, 1, 0]      # response at b to a unit load at a
         h_ab = r.x[:, 0, 1]      # response at a to a unit load at b
-        # K, M, C symmetric -> the dynamic flexibility is complex symmetric: equal to round-off
-        np.testing.assert_allclose(h_ba, h_ab, rtol=1e-8)
+        # K, M, C symmetric -> the dynamic flexibility is complex symmetric, equal to round-off.
+        # Round-off scales with the largest response, not with these cross terms: at 4 Hz they are
+        # 6e-5 of the point responses, and two solves (PARDISO or SuperLU alike) give them to
+        # 1.5e-8 of themselves, 1e-12 of the scale.  1e-10 of the scale leaves that a factor 100;
+        # a real asymmetry (an unsymmetric C, a load on the wrong DOF) is of the terms' own size.
+        scale = np.abs(r.x).max(axis=(1, 2))
+        assert np.all(np.abs(h_ba - h_ab) <= 1e-10 * scale), np.abs(h_ba - h_ab) / scale
+        assert np.all(np.abs(h_ab) > 1e-6 * scale)       # the cross terms are well above that bound
 
 
 def test_equal_forces_180_degrees_apart_cancel_on_symmetric_structure(girder):
